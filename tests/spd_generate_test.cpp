@@ -95,27 +95,27 @@ double deviation(double a, double b) {
     return std::abs(a - b) / std::max(1.0, std::max(std::abs(a), std::abs(b)));
 }
 
-// The largest deviation between a and b over the first `row_limit` numbers
-// of each row, with b's vertex cycle rotated by `shift` rows.
-double prim_deviation(const Prim& a, const Prim& b, int shift, int row_limit) {
+// The largest deviation between a and b, with b's vertex cycle rotated by
+// `shift` rows.
+double prim_deviation(const Prim& a, const Prim& b, int shift) {
     const int rows = static_cast<int>(a.v.size()) / a.row;
     double worst = 0;
     for (int r = 0; r < rows; ++r) {
         const int rb = (r + shift) % rows;
-        for (int k = 0; k < std::min(a.row, row_limit); ++k)
+        for (int k = 0; k < a.row; ++k)
             worst = std::max(worst, deviation(a.v[r * a.row + k], b.v[rb * a.row + k]));
     }
     return worst;
 }
 
 // Best deviation over rotations of a polygon's vertex cycle.
-double best_deviation(const Prim& a, const Prim& b, int row_limit) {
+double best_deviation(const Prim& a, const Prim& b) {
     if (a.kind != b.kind || a.v.size() != b.v.size()) return INFINITY;
     const bool cyclic = a.kind == "p" || a.kind == "pp";
     const int rows = cyclic ? static_cast<int>(a.v.size()) / a.row : 1;
     double best = INFINITY;
     for (int s = 0; s < rows && best > 1e-5; ++s)
-        best = std::min(best, prim_deviation(a, b, s, row_limit));
+        best = std::min(best, prim_deviation(a, b, s));
     return best;
 }
 
@@ -128,17 +128,14 @@ struct MatchResult {
 // Multiset comparison: every reference primitive must be matched by a distinct
 // generated primitive within 1e-5. Candidates are found through a hash on the
 // rounded centroid (the 27 neighbouring cells, so rounding never hides a match).
-// `row_limit` < row compares only the first numbers of each row (the mount's
-// heights are excluded that way).
-MatchResult match_prims(const std::vector<Prim>& gen, const std::vector<Prim>& ref,
-                        int row_limit = 1000) {
+MatchResult match_prims(const std::vector<Prim>& gen, const std::vector<Prim>& ref) {
     constexpr double kCell = 1e-2;
     auto centroid_cell = [&](const Prim& p) {
         const int rows = static_cast<int>(p.v.size()) / p.row;
         std::array<double, 3> c{0, 0, 0};
         for (int r = 0; r < rows; ++r)
             for (int k = 0; k < 3; ++k)
-                c[k] += (k < row_limit ? p.v[r * p.row + k] : 0.0) / rows;
+                c[k] += p.v[r * p.row + k] / rows;
         return std::array<long, 3>{std::lround(c[0] / kCell), std::lround(c[1] / kCell),
                                    std::lround(c[2] / kCell)};
     };
@@ -161,7 +158,7 @@ MatchResult match_prims(const std::vector<Prim>& gen, const std::vector<Prim>& r
                         grid.equal_range(key({c[0] + dx, c[1] + dy, c[2] + dz}));
                     for (auto it = range.first; it != range.second; ++it) {
                         if (used[it->second]) continue;
-                        const double d = best_deviation(gen[it->second], r, row_limit);
+                        const double d = best_deviation(gen[it->second], r);
                         if (d <= 1e-5) {
                             found = it->second;
                             found_dev = d;
@@ -207,10 +204,7 @@ TEST_P(SpdReference, SamePrimitivesAsPublishedFile) {
     const Nff gen = generate(scene, lcts::spd::default_size(scene));
     expect_same_view(gen, ref);
     EXPECT_EQ(kind_counts(gen), kind_counts(ref));
-    // The mountain's heights come from the published generator's own hash
-    // function; they are compared statistically below, here only x and y.
-    const int row_limit = scene == SpdScene::Mount ? 2 : 1000;
-    const MatchResult m = match_prims(gen.prims, ref.prims, row_limit);
+    const MatchResult m = match_prims(gen.prims, ref.prims);
     EXPECT_EQ(m.unmatched_reference, 0) << lcts::spd::spd_name(scene);
     EXPECT_EQ(m.unmatched_generated, 0) << lcts::spd::spd_name(scene);
     EXPECT_LE(m.max_deviation, 1e-5);
@@ -221,36 +215,6 @@ INSTANTIATE_TEST_SUITE_P(AllScenes, SpdReference,
                          [](const testing::TestParamInfo<SpdScene>& info) {
                              return std::string(lcts::spd::spd_name(info.param));
                          });
-
-// The mountain matches the published one in its spheres exactly and in its
-// height statistics: same range of heights to within a factor of two.
-TEST(SpdMount, SpheresExactHeightsPlausible) {
-    LCTS_REQUIRE_SHARED();
-    const Nff ref = load_reference(SpdScene::Mount);
-    const Nff gen = generate(SpdScene::Mount, 6);
-    std::vector<Prim> gs, rs;
-    double g_rms = 0, r_rms = 0;
-    int n = 0;
-    for (const Prim& p : gen.prims) {
-        if (p.kind == "s")
-            gs.push_back(p);
-        else
-            for (int r = 0; r < 3; ++r) g_rms += p.v[3 * r + 2] * p.v[3 * r + 2], ++n;
-    }
-    for (const Prim& p : ref.prims) {
-        if (p.kind == "s")
-            rs.push_back(p);
-        else
-            for (int r = 0; r < 3; ++r) r_rms += p.v[3 * r + 2] * p.v[3 * r + 2];
-    }
-    const MatchResult m = match_prims(gs, rs);
-    EXPECT_EQ(m.unmatched_reference, 0);
-    EXPECT_EQ(m.unmatched_generated, 0);
-    g_rms = std::sqrt(g_rms / n);
-    r_rms = std::sqrt(r_rms / n);
-    EXPECT_GT(g_rms, 0.5 * r_rms);
-    EXPECT_LT(g_rms, 2.0 * r_rms);
-}
 
 long ipow(long b, int e) {
     long r = 1;

@@ -2,15 +2,18 @@
 // to a square grid, with a pyramid of four glass spheres in front of it and
 // one light. The square [-1, 1]^2 (corner heights 0) is subdivided SF times;
 // each new edge midpoint is the mean of the edge's ends and each new centre
-// the mean of its square's corners, displaced by a normal deviate of standard
-// deviation a quarter of the edge (or diagonal) length. The 4^SF cells are
-// written in quadtree order (lower left, lower right, upper right, upper
-// left), each as two triangles: 2 * 4^SF polygons.
+// the mean of its square's corners, displaced by a normal deviate times the
+// rise height r = (half the square's side) * R, times 1.4142136 for centres,
+// where R = sqrt((2 / 2^(1/(D-1)))^2 - 1) for the fractal dimension D = 2.2.
+// The 4^SF cells are written in quadtree order (lower left, lower right, upper
+// right, upper left), each as two triangles: 2 * 4^SF polygons.
 //
-// The deviates come from a hash of the grid point, so a point shared by two
-// squares gets one height. This is not the hash of the published generator
-// (which is known only from its source), so heights differ from the published
-// file while the grid, the topology, the order and the statistics agree.
+// The deviates are the published generator's, so the heights match its file:
+// the grid point (x, y) (in finest-grid steps) seeds a deviate with
+// 21 + ((x << (23-SF)) + (y << (15-SF)) + (x << (7-SF))) & 0xffff, a hash
+// that is known to repeat (the published scenes keep it); the seed drives the
+// LCG ix <- (28411 + 8121 ix) mod 134456 and the polar Box–Muller method.
+// A point shared by two squares gets one seed and hence one height.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -22,47 +25,60 @@
 namespace lcts::spd {
 namespace {
 
-std::uint64_t mix(std::uint64_t z) {
-    // SplitMix64 finaliser
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
+constexpr double kFractalDimension = 2.2;
+constexpr std::uint64_t kMountainNumber = 21;
+
+// a << k, or a >> -k when k is negative (sizes above 7, which the published
+// generator does not define).
+std::uint64_t shift(std::uint64_t a, int k) { return k >= 0 ? a << k : a >> -k; }
+
+// The seed of the deviate at grid point (x, y) of a size-SF mountain.
+std::uint64_t seed_at(int x, int y, int size) {
+    const auto ux = static_cast<std::uint64_t>(x), uy = static_cast<std::uint64_t>(y);
+    return kMountainNumber +
+           ((shift(ux, 23 - size) + shift(uy, 15 - size) + shift(ux, 7 - size)) & 0xffff);
 }
 
-// A standard normal deviate determined by the grid point (x, y).
-double gaussian_at(int x, int y) {
-    const std::uint64_t h =
-        mix((static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint32_t>(y));
-    const std::uint64_t g = mix(h);
-    const double u1 = (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;
-    const double u2 = static_cast<double>(g >> 11) * 0x1.0p-53;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+// A standard normal deviate from `seed`: pairs of LCG values give points of
+// [-1, 1)^2 until one falls inside the unit circle (polar method).
+double gaussian(std::uint64_t seed) {
+    constexpr std::uint64_t kModulus = 134456, kMultiplier = 8121, kIncrement = 28411;
+    std::uint64_t b = seed;
+    double v1 = 0.0, r = 0.0;
+    do {
+        const std::uint64_t a = (kIncrement + b * kMultiplier) % kModulus;
+        b = (kIncrement + a * kMultiplier) % kModulus;
+        v1 = static_cast<double>(a) * 2.0 / static_cast<double>(kModulus) - 1.0;
+        const double v2 = static_cast<double>(b) * 2.0 / static_cast<double>(kModulus) - 1.0;
+        r = v1 * v1 + v2 * v2;
+    } while (r >= 1.0);
+    return v1 * std::sqrt(-2.0 * std::log(r) / r);
 }
 
 class HeightField {
   public:
     explicit HeightField(int levels) : m_n(1 << levels), m_h((m_n + 1) * (m_n + 1), 0.0) {
-        const double world = 2.0 / m_n;  // world length of one grid step
+        const double ratio = 2.0 / std::exp(std::log(2.0) / (kFractalDimension - 1.0));
+        const double roughness = std::sqrt(ratio * ratio - 1.0);
         for (int s = m_n; s > 1; s /= 2) {
             const int hs = s / 2;
-            const double sigma_edge = 0.25 * s * world;
-            const double sigma_diag = sigma_edge * std::numbers::sqrt2;
+            const double rise = hs * 2.0 / m_n * roughness;
+            const auto deviate = [&](int x, int y) { return gaussian(seed_at(x, y, levels)); };
             // Edge midpoints
             for (int y = 0; y <= m_n; y += s)
                 for (int x = 0; x < m_n; x += s)
-                    at(x + hs, y) = 0.5 * (at(x, y) + at(x + s, y)) +
-                                    sigma_edge * gaussian_at(x + hs, y);
+                    at(x + hs, y) =
+                        (at(x, y) + at(x + s, y)) / 2.0 + rise * deviate(x + hs, y);
             for (int x = 0; x <= m_n; x += s)
                 for (int y = 0; y < m_n; y += s)
-                    at(x, y + hs) = 0.5 * (at(x, y) + at(x, y + s)) +
-                                    sigma_edge * gaussian_at(x, y + hs);
+                    at(x, y + hs) =
+                        (at(x, y) + at(x, y + s)) / 2.0 + rise * deviate(x, y + hs);
             // Centres
             for (int y = 0; y < m_n; y += s)
                 for (int x = 0; x < m_n; x += s)
-                    at(x + hs, y + hs) = 0.25 * (at(x, y) + at(x + s, y) + at(x, y + s) +
-                                                 at(x + s, y + s)) +
-                                         sigma_diag * gaussian_at(x + hs, y + hs);
+                    at(x + hs, y + hs) = (at(x, y) + at(x + s, y) + at(x + s, y + s) +
+                                          at(x, y + s)) / 4.0 +
+                                         1.4142136 * rise * deviate(x + hs, y + hs);
         }
     }
     int n() const { return m_n; }
