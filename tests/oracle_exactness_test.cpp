@@ -142,6 +142,45 @@ TEST(VisibilityOracles, CornellBoxPerSegmentAndPerLink) {
     check_scene_links(scene.geometry, tree, 2, 400, 64);
 }
 
+// The four children of a receiver split trace each new boundary segment once:
+// the five new corners (four edge midpoints and the centre) to the source's
+// four corners, 20 segments instead of 4 × 12; the parent's own 16 segments are
+// reused (§4.2.3 case 2). Answers stay the kd oracle's.
+TEST(VisibilityOracles, SiblingsTraceSharedBoundarySegmentsOnce) {
+    const Scene scene = load_scene(test::source_dir() / "scenes" / "cornell-box.obj");
+    const KdTree tree(scene.geometry, KdBuildParams::standard());
+    std::vector<std::uint32_t> quads;
+    for (std::uint32_t p = 0; p < scene.geometry.size(); ++p)
+        if (scene.geometry.type(p) == PrimType::Polygon &&
+            scene.geometry.polygon(p).count == 4)
+            quads.push_back(p);
+    ASSERT_GE(quads.size(), 2u);
+    const KdOracle kd(tree);
+    const HlctsOracle hlcts(tree);
+    const auto r = scene.geometry.polygon_vertices(quads[0]);
+    const auto s = scene.geometry.polygon_vertices(quads[1]);
+    VisibilityQuery q;
+    q.receiver = {r, quads[0]};
+    q.source = {s, quads[1]};
+    q.samples = 16;
+    OracleCounters parent_counters;
+    const VisibilityAnswer parent = hlcts.query(q, parent_counters);
+    EXPECT_EQ(parent_counters.boundary_rays, 16u);
+    OracleCounters children;
+    for (int child = 0; child < 4; ++child) {
+        const float u0 = 0.5f * (child & 1), v0 = 0.5f * (child >> 1);
+        const Quad rc = sub_quad(r, u0, u0 + 0.5f, v0, v0 + 0.5f);
+        VisibilityQuery cq = q;
+        cq.receiver = {rc, quads[0]};
+        cq.seed = static_cast<std::uint64_t>(child) + 1;
+        OracleCounters c;
+        const float expected = kd.query(cq, c).visibility;
+        cq.parent = parent.state.get();
+        EXPECT_EQ(hlcts.query(cq, children).visibility, expected) << "child " << child;
+    }
+    EXPECT_EQ(children.boundary_rays, 20u);
+}
+
 TEST(VisibilityOracles, ClutteredRoomPerSegmentAndPerLink) {
     const auto path = std::filesystem::temp_directory_path() / "lcts_oracles_room.obj";
     scenes::write_room({60, 4}, path);

@@ -18,14 +18,35 @@ int corner_index(const std::vector<Vec3>& corners, const Vec3& p) {
     return -1;
 }
 
+std::size_t tree_bytes(const TraversalTree& t) {
+    return sizeof(TraversalTree) + t.nodes.size() * sizeof(TraversalTreeNode) +
+           (t.roots.size() + t.leaves.size()) * sizeof(std::uint32_t);
+}
+
+// The history of `ray` (from r to s) traced from `parent`'s cut: the one a
+// sibling traced already, else traced now and kept in the parent. Adds a
+// newly traced segment's work to `tc`, `boundary_rays` and `bytes`.
+const TraversalTree& child_segment(const KdTree& tree, const HlctsState& parent,
+                                   const Ray& ray, const Vec3& r, const Vec3& s,
+                                   TraversalCounters& tc, std::uint64_t& boundary_rays,
+                                   std::uint64_t& bytes) {
+    const std::lock_guard lock(parent.children_mutex);
+    for (const ChildSegment& c : parent.child_segments)
+        if (c.receiver == r && c.source == s) return *c.history;
+    auto history = std::make_unique<TraversalTree>();
+    record_lcts_segment(tree, ray, parent.cut, *history, tc);
+    ++boundary_rays;
+    bytes += sizeof(ChildSegment) + tree_bytes(*history);
+    parent.child_segments.push_back({r, s, std::move(history)});
+    return *parent.child_segments.back().history;
+}
+
 }  // namespace
 
 std::size_t HlctsState::bytes() const {
     std::size_t b = sizeof(*this) + (receiver.size() + source.size()) * sizeof(Vec3) +
                     rays.size() * sizeof(Ray);
-    for (const auto& t : traced)
-        b += sizeof(TraversalTree) + t->nodes.size() * sizeof(TraversalTreeNode) +
-             (t->roots.size() + t->leaves.size()) * sizeof(std::uint32_t);
+    for (const auto& t : traced) b += tree_bytes(*t);
     b += cut.size() * (sizeof(LctsEntry) + cut.arity() * sizeof(std::uint32_t));
     return b;
 }
@@ -50,6 +71,7 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(const LinkPolygon& receiver
     if (parent != nullptr) state->parent = parent->shared_from_this();
 
     TraversalCounters tc;
+    std::uint64_t boundary_rays = 0, child_segment_bytes = 0;
     std::vector<HistoryRef> histories;
     for (const Vec3& r : state->receiver) {
         for (const Vec3& s : state->source) {
@@ -65,19 +87,24 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(const LinkPolygon& receiver
                     continue;
                 }
             }
+            if (parent != nullptr) {
+                histories.push_back({&child_segment(*m_tree, *parent, ray, r, s, tc,
+                                                    boundary_rays, child_segment_bytes),
+                                     -1});
+                continue;
+            }
             auto history = std::make_unique<TraversalTree>();
-            if (parent != nullptr)
-                record_lcts_segment(*m_tree, ray, parent->cut, *history, tc);
-            else
-                record_traversal(*m_tree, ray, RecordMode::FullSegment, *history, tc);
+            record_traversal(*m_tree, ray, RecordMode::FullSegment, *history, tc);
+            ++boundary_rays;
             histories.push_back({history.get(), -1});
             state->traced.push_back(std::move(history));
         }
     }
     state->cut = Lcts::build(*m_tree, state->rays, histories,
                              parent != nullptr ? &parent->cut : nullptr, m_flags);
-    counters.boundary_rays += state->traced.size();
+    counters.boundary_rays += boundary_rays;
     counters.construction_steps += tc.steps;
+    counters.state_bytes += child_segment_bytes;
     return state;
 }
 

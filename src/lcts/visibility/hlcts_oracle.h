@@ -6,9 +6,12 @@
 // the link's sample segments traverse from that cut. A refined link builds its
 // cut from its parent's (§4.2.3): boundary segments it shares with the parent
 // keep the parent's histories (case 2), new ones are traced from the parent's
-// cut. The answers are exactly the kd oracle's.
+// cut once and shared by all children of that parent (siblings meet at edge
+// midpoints and centres, so most of their new boundary segments coincide). The
+// answers are exactly the kd oracle's.
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "lcts/kdtree/kdtree.h"
@@ -18,6 +21,12 @@
 
 namespace lcts {
 
+/// A boundary segment traced from a link's cut for its children (§4.2.3 case 1).
+struct ChildSegment {
+    Vec3 receiver, source;  ///< the segment's end points
+    std::unique_ptr<TraversalTree> history;
+};
+
 /// A link's HLCTS with the boundary-segment histories it was built from.
 /// Keeps its parent alive: histories shared with the parent stay valid while
 /// this link may still be refined.
@@ -25,10 +34,17 @@ struct HlctsState final : OracleState, std::enable_shared_from_this<HlctsState> 
     std::shared_ptr<const HlctsState> parent;
     std::vector<Vec3> receiver, source;  ///< the link's polygon corners
     std::vector<Ray> rays;               ///< boundary segments, receiver-major
-    std::vector<std::unique_ptr<TraversalTree>> traced;  ///< histories traced here
+    std::vector<std::unique_ptr<TraversalTree>> traced;  ///< histories from the root
     Lcts cut;
 
-    /// Heap bytes held by this state (not counting the parent).
+    /// Segments traced from `cut` for children of this link, each once: the
+    /// one part that grows after construction (under `children_mutex`; entries
+    /// are never removed, so children may keep pointers to their histories).
+    mutable std::vector<ChildSegment> child_segments;
+    mutable std::mutex children_mutex;
+
+    /// Heap bytes of the construction (not counting the parent or the
+    /// segments traced later for children).
     std::size_t bytes() const;
 };
 
