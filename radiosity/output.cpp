@@ -9,6 +9,9 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
@@ -107,6 +110,85 @@ Vec3 interpolate(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& va,
     return (wa * va + wb * vb + wc * vc) / s;
 }
 
+vtkNew<vtkUnsignedCharArray> byte_array(const char* name, vtkIdType n) {
+    vtkNew<vtkUnsignedCharArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(n);
+    return a;
+}
+
+// The links' details (Link::detail) as per-link ranges `oracle_first`,
+// `oracle_count` into flat field-data arrays (see write_links_vtp); nothing
+// when no link has details.
+void add_link_details(vtkPolyData* data, const Solution& sol, const lcts::KdTree* tree) {
+    std::size_t links = 0, with = 0, cut = 0, candidates = 0;
+    for (const auto& list : sol.links)
+        for (const Link& l : list) {
+            ++links;
+            if (!l.detail) continue;
+            ++with;
+            cut += l.detail->cut.size();
+            candidates += l.detail->candidates.size();
+        }
+    if (with == 0) return;
+    const bool hlcts = sol.visibility == lcts::VisibilityMethod::Hlcts;
+    if (hlcts && tree == nullptr)
+        throw std::invalid_argument("write_links_vtp: hlcts details need the kd-tree");
+    vtkNew<vtkTypeInt64Array> first;
+    first->SetName("oracle_first");
+    first->SetNumberOfTuples(static_cast<vtkIdType>(links));
+    auto count = int_array("oracle_count", static_cast<vtkIdType>(links));
+    const auto n_cells = static_cast<vtkIdType>(cut);
+    auto cells = float_array("hlcts_cells", 6, n_cells);
+    vtkNew<vtkIntArray> nodes;
+    nodes->SetName("hlcts_node");
+    nodes->SetNumberOfComponents(2);
+    nodes->SetNumberOfTuples(n_cells);
+    auto kinds = byte_array("hlcts_kind", n_cells);
+    auto prims = int_array("shaft_candidates", static_cast<vtkIdType>(candidates));
+    auto boundary = byte_array("shaft_boundary", static_cast<vtkIdType>(candidates));
+    vtkIdType link = 0, cell = 0, cand = 0;
+    for (const auto& list : sol.links) {
+        for (const Link& l : list) {
+            const LinkDetail* d = l.detail.get();
+            first->SetValue(link, hlcts ? cell : cand);
+            count->SetValue(
+                link, d ? static_cast<int>(d->cut.size() + d->candidates.size()) : 0);
+            ++link;
+            if (d == nullptr) continue;
+            for (const auto& [node, last] : d->cut) {
+                lcts::Aabb box = tree->cell(node);
+                if (last != node) box.extend(tree->leaf_cell(last));
+                for (int k = 0; k < 3; ++k) {
+                    cells->SetComponent(cell, k, box.lo[k]);
+                    cells->SetComponent(cell, 3 + k, box.hi[k]);
+                }
+                nodes->SetComponent(cell, 0, static_cast<double>(node));
+                nodes->SetComponent(cell, 1, static_cast<double>(last));
+                const lcts::KdNode& kd = tree->node(node);
+                kinds->SetValue(cell, !kd.is_leaf() ? 0 : kd.leaf_count() > 0 ? 1 : 2);
+                ++cell;
+            }
+            for (std::size_t i = 0; i < d->candidates.size(); ++i) {
+                prims->SetValue(cand, static_cast<int>(d->candidates[i]));
+                boundary->SetValue(cand, i < d->blockers ? 0 : 1);
+                ++cand;
+            }
+        }
+    }
+    data->GetCellData()->AddArray(first);
+    data->GetCellData()->AddArray(count);
+    vtkFieldData* fd = data->GetFieldData();
+    if (hlcts) {
+        fd->AddArray(cells);
+        fd->AddArray(nodes);
+        fd->AddArray(kinds);
+    } else {
+        fd->AddArray(prims);
+        fd->AddArray(boundary);
+    }
+}
+
 }  // namespace
 
 LeafMesh build_leaf_mesh(const Solution& sol) {
@@ -189,6 +271,7 @@ void write_vtp(const std::filesystem::path& path, const Solution& sol,
     auto rho = float_array("reflectance", 3, n);
     auto level = int_array("level", n);
     auto patch = int_array("patch_id", n);
+    auto prim = int_array("primitive_id", n);
     auto elem = int_array("element_id", n);
     for (vtkIdType c = 0; c < n; ++c) {
         const std::uint32_t id = mesh.leaves[static_cast<std::size_t>(c)];
@@ -205,6 +288,7 @@ void write_vtp(const std::filesystem::path& path, const Solution& sol,
         }
         level->SetValue(c, e.level);
         patch->SetValue(c, static_cast<int>(e.patch));
+        prim->SetValue(c, static_cast<int>(p.prim));
         elem->SetValue(c, static_cast<int>(id));
     }
     vtkNew<vtkPolyData> data;
@@ -215,6 +299,7 @@ void write_vtp(const std::filesystem::path& path, const Solution& sol,
     data->GetCellData()->AddArray(rho);
     data->GetCellData()->AddArray(level);
     data->GetCellData()->AddArray(patch);
+    data->GetCellData()->AddArray(prim);
     data->GetCellData()->AddArray(elem);
     data->GetPointData()->AddArray(prad);
     if (camera) {
@@ -231,7 +316,8 @@ void write_vtp(const std::filesystem::path& path, const Solution& sol,
     write_polydata(path, data);
 }
 
-void write_links_vtp(const std::filesystem::path& path, const Solution& sol) {
+void write_links_vtp(const std::filesystem::path& path, const Solution& sol,
+                     const lcts::KdTree* tree) {
     std::size_t count = 0;
     for (const auto& l : sol.links) count += l.size();
     const auto n = static_cast<vtkIdType>(count);
@@ -281,6 +367,11 @@ void write_links_vtp(const std::filesystem::path& path, const Solution& sol) {
     data->GetCellData()->AddArray(rcv);
     data->GetCellData()->AddArray(src_poly);
     data->GetCellData()->AddArray(rcv_poly);
+    vtkNew<vtkStringArray> method;
+    method->SetName("visibility_method");
+    method->InsertNextValue(std::string(lcts::method_name(sol.visibility)));
+    data->GetFieldData()->AddArray(method);
+    add_link_details(data, sol, tree);
     write_polydata(path, data);
 }
 

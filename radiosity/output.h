@@ -37,20 +37,32 @@ LeafMesh build_leaf_mesh(const Solution& sol);
 
 /// Writes the leaf mesh as VTK XML PolyData: one polygon cell per leaf with cell
 /// data `radiosity`, `emission`, `reflectance` (3 × float32), `level`,
-/// `patch_id`, `element_id` (int32) and point data `radiosity` (3 × float32).
-/// With `camera`, field data `camera` (10 × float32: from, at, up, full angle in
-/// degrees) for viewers. Nothing run-specific (method, time, date) is written.
-/// Atomic (temp + rename).
+/// `patch_id`, `primitive_id` (the scene primitive of the patch), `element_id`
+/// (int32) and point data `radiosity` (3 × float32). With `camera`, field data
+/// `camera` (10 × float32: from, at, up, full angle in degrees) for viewers.
+/// Nothing run-specific (method, time, date) is written. Atomic (temp + rename).
 void write_vtp(const std::filesystem::path& path, const Solution& sol,
                const LeafMesh& mesh,
                const std::optional<lcts::Camera>& camera = std::nullopt);
 
 /// Writes the links as VTK XML PolyData: one line per link from the source
-/// element's centre to the receiver's, cell data `form_factor`, `visibility`
-/// (float32), `source_element`, `receiver_element` (int32) and the two elements'
-/// corners `source_polygon`, `receiver_polygon` (12 × float32; NaN fourth
-/// corner for triangles). Atomic.
-void write_links_vtp(const std::filesystem::path& path, const Solution& sol);
+/// element's centre to the receiver's, cell data `form_factor` (unoccluded),
+/// `visibility` (float32), `source_element`, `receiver_element` (int32) and the
+/// two elements' corners `source_polygon`, `receiver_polygon` (12 × float32;
+/// NaN fourth corner for triangles); field data `visibility_method` (one
+/// string, lcts::method_name). Links carrying details (Link::detail) add cell
+/// data `oracle_first` (int64), `oracle_count` (int32): each link's range in
+/// the field-data arrays of its oracle —
+/// hlcts: `hlcts_cells` (6 × float32: xmin, ymin, zmin, xmax, ymax, zmax of a
+/// cut entry's kd cell; a unified run of empty leaves spans its first and last
+/// leaf), `hlcts_node` (2 × int32: kd node, last leaf of the run), `hlcts_kind`
+/// (uint8: 0 interior node, 1 leaf with primitives, 2 empty leaf or run);
+/// shaft: `shaft_candidates` (int32 primitive ids), `shaft_boundary` (uint8: 1
+/// for a boundary primitive, 0 for a blocker).
+/// `tree` is the kd-tree the oracle used; it is needed (std::invalid_argument
+/// otherwise) when links carry hlcts details. Atomic.
+void write_links_vtp(const std::filesystem::path& path, const Solution& sol,
+                     const lcts::KdTree* tree = nullptr);
 
 /// Renders the solution from the scene's camera (or a default view of the
 /// bounds) by ray casting with `tree` (over scene.geometry): per pixel the leaf

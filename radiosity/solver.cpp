@@ -11,6 +11,8 @@
 
 #include "lcts/scene/error.h"
 #include "lcts/util/progress.h"
+#include "lcts/visibility/hlcts_oracle.h"
+#include "lcts/visibility/shaft_oracle.h"
 #include "radiosity/form_factor.h"
 
 namespace radiosity {
@@ -27,6 +29,25 @@ double seconds_since(Clock::time_point t0) {
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
     std::uint64_t s = a ^ (b * 0xd6e8feb86659fd93ull + 0x632be59bd9b4e019ull);
     return lcts::splitmix64(s);
+}
+
+// The ids behind an oracle state: an HLCTS's cut entries or a shaft's
+// candidates; null for states of other oracles (or none).
+std::unique_ptr<const LinkDetail> describe(const lcts::OracleState* state) {
+    if (const auto* h = dynamic_cast<const lcts::HlctsState*>(state)) {
+        auto d = std::make_unique<LinkDetail>();
+        for (const lcts::LctsEntry& e : h->cut.entries())
+            d->cut.push_back({e.node, e.last});
+        return d;
+    }
+    if (const auto* s = dynamic_cast<const lcts::ShaftCandidates*>(state)) {
+        auto d = std::make_unique<LinkDetail>();
+        d->candidates = s->blockers;
+        d->candidates.insert(d->candidates.end(), s->boundary.begin(), s->boundary.end());
+        d->blockers = s->blockers.size();
+        return d;
+    }
+    return nullptr;
 }
 
 enum Decision : std::uint8_t { kKeep = 0, kRefineSource = 1, kRefineReceiver = 2 };
@@ -221,12 +242,14 @@ Link Solver::evaluate(std::uint32_t r, std::uint32_t s, const lcts::OracleState*
     q.parent = parent;
     // Only a link that can still be refined needs its oracle state (the BF
     // rule subdivides the larger element, and only above the minimum area).
-    q.want_state = std::max(er.area, es.area) > m_min_area;
+    const bool refinable = std::max(er.area, es.area) > m_min_area;
+    q.want_state = refinable || m_params.keep_link_details;
     const auto t0 = Clock::now();
     lcts::VisibilityAnswer a = m_oracle->query(q, m_counters.local());
     m_vis_seconds.local() += seconds_since(t0);
     link.visibility = a.visibility;
-    link.state = std::move(a.state);
+    if (m_params.keep_link_details) link.detail = describe(a.state.get());
+    if (refinable) link.state = std::move(a.state);
     return link;
 }
 
@@ -387,6 +410,7 @@ void Solver::compute_energy() {
 }
 
 Solution Solver::run() {
+    m_sol.visibility = m_params.visibility;
     m_sol.patches = make_patches(m_scene);
     if (m_sol.patches.empty())
         throw lcts::InputError(m_scene.source, 0,

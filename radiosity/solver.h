@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "lcts/kdtree/kdtree.h"
@@ -40,6 +41,9 @@ struct SolverParams {
     int max_rounds = 24;        ///< cap on refinement rounds
     int threads = 0;            ///< TBB threads; 0: all hardware threads
     bool progress = false;      ///< progress bars on stderr
+    /// Record per link what the oracle based its answer on (Link::detail), for
+    /// the links file. Changes no answer; costs memory only when set.
+    bool keep_link_details = false;
 };
 
 /// A quadtree element: a convex triangle or quad of one patch. Corners carry
@@ -67,6 +71,18 @@ struct Element {
     std::span<const lcts::Vec3> corners() const { return {v.data(), count}; }
 };
 
+/// What a link's visibility answer was based on, as kd node and primitive
+/// ids (the oracle's own state is released during refinement).
+struct LinkDetail {
+    /// hlcts: the entries of the link's cut, in order: the kd node, and the
+    /// last leaf of a unified run of empty leaves (= the node otherwise).
+    std::vector<std::array<std::uint32_t, 2>> cut;
+    /// shaft: the candidate primitives, the blockers first, then the boundary
+    /// primitives (see lcts::ShaftCandidates).
+    std::vector<std::uint32_t> candidates;
+    std::size_t blockers = 0;  ///< how many of `candidates` are blockers
+};
+
 /// A link receiver ← source, stored with the receiver.
 struct Link {
     std::uint32_t source = 0;
@@ -75,6 +91,9 @@ struct Link {
     float form_factor_max = 0.0f;  ///< largest receiver-point form factor
     std::uint8_t decision = 0;     ///< refinement scratch
     lcts::OracleStatePtr state;    ///< oracle state (null after refinement ends)
+    /// With SolverParams::keep_link_details and the hlcts or shaft oracle;
+    /// null otherwise.
+    std::unique_ptr<const LinkDetail> detail;
 
     float transport() const { return form_factor * visibility; }
 };
@@ -97,6 +116,7 @@ struct SolveStats {
 /// The solution: patches, the element forest (element i < patches.size() is the
 /// root of patch i), per-element links and statistics.
 struct Solution {
+    lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Kd;  ///< the oracle used
     std::vector<InputPatch> patches;
     std::vector<Element> elements;
     std::vector<std::vector<Link>> links;  ///< indexed by receiver element

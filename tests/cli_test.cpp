@@ -1,4 +1,4 @@
-// The `radiosity` binary's `info` and `render` on good and bad input: exit
+// The `radiosity` binary's `info`, `render` and `solve` on good and bad input: exit
 // status, messages, and no output file left behind (or clobbered) on failure.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -233,6 +234,45 @@ TEST_F(Cli, RenderWritesImageAndStats) {
              {"traversal_steps_per_ray", "leaves_per_ray", "intersections_per_ray",
               "seconds_ray_shooting", "kd_leaves", "kd_build_seconds"})
             EXPECT_TRUE(j.contains(key)) << key;
+    }
+}
+
+std::string file_bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// --links records the oracle's per-link details during the solve; the
+// solution file must not change by a byte, and the links file must name the
+// oracle and carry its arrays.
+TEST_F(Cli, SolveLinksLeaveTheSolutionAlone) {
+    const fs::path scene = fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj";
+    for (const char* method : {"hlcts", "shaft"}) {
+        SCOPED_TRACE(method);
+        std::string vtp[2];
+        for (int with = 0; with < 2; ++with) {
+            const std::string stem = dir() / (method + std::to_string(with));
+            std::string args = "solve " + quote(scene) + " --visibility " + method +
+                               " --eps 1e-3 --min-area 1e-3 --quiet -o " +
+                               quote(stem + ".vtp") + " --stats " +
+                               quote(stem + ".json") + " --image " +
+                               quote(stem + ".png") + " --resolution 16";
+            if (with) args += " --links " + quote(stem + ".links.vtp");
+            const RunResult r = run(args);
+            ASSERT_EQ(r.status, 0) << r.output;
+            vtp[with] = file_bytes(stem + ".vtp");
+            if (!with) continue;
+            const std::string links = file_bytes(stem + ".links.vtp");
+            EXPECT_NE(r.output.find(stem + ".links.vtp"), std::string::npos) << r.output;
+            for (const std::string& name :
+                 {std::string("visibility_method"), std::string("oracle_first"),
+                  std::string("oracle_count"),
+                  std::string(method == std::string("hlcts") ? "hlcts_cells"
+                                                             : "shaft_candidates")})
+                EXPECT_NE(links.find("Name=\"" + name + "\""), std::string::npos) << name;
+        }
+        ASSERT_FALSE(vtp[0].empty());
+        EXPECT_TRUE(vtp[0] == vtp[1]) << "--links changed the solution file";
     }
 }
 

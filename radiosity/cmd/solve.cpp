@@ -76,6 +76,7 @@ void run_solve(const SolveOptions& opt) {
     params.rays = opt.rays;
     params.threads = opt.threads;
     params.progress = !opt.quiet;
+    params.keep_link_details = !opt.links.empty();
 
     auto t0 = Clock::now();
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
@@ -86,7 +87,7 @@ void run_solve(const SolveOptions& opt) {
     t0 = Clock::now();
     const LeafMesh mesh = build_leaf_mesh(sol);
     write_vtp(vtp, sol, mesh, scene.camera);
-    if (!opt.links.empty()) write_links_vtp(opt.links, sol);
+    if (!opt.links.empty()) write_links_vtp(opt.links, sol, &tree);
     const lcts::Image img = render_solution(scene, sol, mesh, tree, opt.resolution);
     write_png_atomically(png, img);
     const double out_seconds = seconds_since(t0);
@@ -121,7 +122,10 @@ void add_solve_command(CLI::App& app) {
     sub->add_option("-o,--output", opt->output, "Leaf mesh (default out/<scene>.vtp)");
     sub->add_option("--stats", opt->stats, "Statistics JSON (default out/<scene>.json)");
     sub->add_option("--image", opt->image, "Picture (default out/<scene>.png)");
-    sub->add_option("--links", opt->links, "Also write the links as .vtp lines");
+    sub->add_option(
+        "--links", opt->links,
+        "Also write the links as .vtp lines, with the hlcts cut cells or shaft "
+        "candidates of each link");
     sub->add_option("--visibility", opt->visibility,
                     "Visibility oracle: kd, embree, rope, shaft or hlcts")
         ->capture_default_str();
