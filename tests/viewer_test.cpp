@@ -1,7 +1,8 @@
 // radiosity-view: the shaft hull against closed forms, and the executable
 // driven end to end — screenshots of a Cornell box (synthetic, and solved by
 // `radiosity solve` when that exists) checked pixel by pixel, the three input
-// formats, the camera options, links and shafts, and bad input.
+// formats, the camera options, links, shafts and the oracles' per-link
+// details, and bad input.
 #include <sys/wait.h>
 
 #include <array>
@@ -16,6 +17,12 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
@@ -351,8 +358,10 @@ void write_mesh(const fs::path& file, const Mesh& m, Format format,
 }
 
 /// Links from the light (element 0) to every floor element (1–4), from
-/// centre to centre, as XML PolyData lines.
-void write_links(const fs::path& file, const Mesh& m) {
+/// centre to centre, as XML PolyData lines; `cell_data` and `field_data`
+/// (XML DataArray elements) are added to the file's cell and field data.
+void write_links(const fs::path& file, const Mesh& m, const std::string& cell_data = "",
+                 const std::string& field_data = "") {
     auto centre = [&](std::size_t c) {
         Point3 r{0, 0, 0};
         for (const Point3& p : m.cells[c].v)
@@ -362,8 +371,11 @@ void write_links(const fs::path& file, const Mesh& m) {
     std::ofstream o(file);
     const int n = 4;
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n<PolyData>\n<Piece NumberOfPoints=\""
-      << 2 * n << "\" NumberOfLines=\"" << n << "\">\n<CellData>\n";
+         "byte_order=\"LittleEndian\">\n<PolyData>\n";
+    if (!field_data.empty()) o << "<FieldData>\n" << field_data << "</FieldData>\n";
+    o << "<Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfLines=\"" << n
+      << "\">\n<CellData>\n"
+      << cell_data;
     o << "<DataArray type=\"Float32\" Name=\"form_factor\" format=\"ascii\">0.02 0.04 "
          "0.01 "
          "0.03</DataArray>\n";
@@ -741,6 +753,105 @@ TEST(ViewerScreenshot, SolvedCornellBox) {
     check_light_stands_out(dark, 256, 256);
 }
 
+/// The link of a links file with the most entries `weight` counts in its
+/// range of field-data array `flat` (e.g. leaf cells of its HLCTS), or -1.
+template <class Weight>
+vtkIdType richest_link(const fs::path& links, const char* flat, Weight weight) {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(links.string().c_str());
+    reader->Update();
+    vtkPolyData* data = reader->GetOutput();
+    vtkDataArray* first = data->GetCellData()->GetArray("oracle_first");
+    vtkDataArray* count = data->GetCellData()->GetArray("oracle_count");
+    vtkFieldData* fd = data->GetFieldData();
+    if (!first || !count || !fd->GetArray(flat)) return -1;
+    vtkIdType best = -1;
+    int best_weight = 0;
+    for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
+        int w = 0;
+        const auto f = static_cast<vtkIdType>(first->GetComponent(l, 0));
+        for (vtkIdType i = f; i < f + static_cast<vtkIdType>(count->GetComponent(l, 0));
+             ++i)
+            w += weight(fd, i);
+        if (w > best_weight) {
+            best_weight = w;
+            best = l;
+        }
+    }
+    return best;
+}
+
+// The same solution solved with kd, hlcts and shaft (the solutions are
+// identical, so are the links' order): a picked link shows its HLCTS cells or
+// its shaft candidates on top of what the kd links file (no details) shows.
+TEST(ViewerScreenshot, OracleDetailsOfAPickedLink) {
+    LCTS_REQUIRE_XVFB();
+    const fs::path scene = fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj";
+    ASSERT_TRUE(fs::exists(scene));
+    auto solve = [&](const std::string& method) {
+        const fs::path stem = temp_dir() / ("details-" + method);
+        const RunResult s = run(
+            quote(k_radiosity) + " solve " + quote(scene.string()) + " --visibility " +
+            method + " --eps 1e-3 --min-area 1e-3 --quiet --resolution 16 -o " +
+            quote(stem.string() + ".vtp") + " --stats " + quote(stem.string() + ".json") +
+            " --image " + quote(stem.string() + ".png") + " --links " +
+            quote(stem.string() + ".links.vtp"));
+        EXPECT_EQ(s.status, 0) << method << ": " << s.err;
+        return stem;
+    };
+    const fs::path kd = solve("kd"), hlcts = solve("hlcts"), shaft = solve("shaft");
+    auto shot = [&](const fs::path& stem, const std::string& name,
+                    const std::string& extra) {
+        const fs::path png = temp_dir() / ("details-" + name + ".png");
+        const RunResult r = run_viewer_x(
+            quote(kd.string() + ".vtp") + " --links " +
+            quote(stem.string() + ".links.vtp") + " --camera scene --screenshot " +
+            quote(png.string()) + " --size 200x200 " + extra);
+        EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+        return read_png(png);
+    };
+    // The link whose cut holds the most leaves with primitives, and the one
+    // with the most shaft candidates
+    const vtkIdType cut_link = richest_link(
+        hlcts.string() + ".links.vtp", "hlcts_cells", [](vtkFieldData* fd, vtkIdType i) {
+            return fd->GetArray("hlcts_kind")->GetComponent(i, 0) == 1.0;
+        });
+    const vtkIdType shaft_link =
+        richest_link(shaft.string() + ".links.vtp", "shaft_candidates",
+                     [](vtkFieldData*, vtkIdType) { return 1; });
+    ASSERT_GE(cut_link, 0) << "no hlcts link with a non-empty leaf in its cut";
+    ASSERT_GE(shaft_link, 0) << "no shaft link with candidates";
+
+    // A kd links file has no details and still works: the shaft is drawn
+    const Image none = shot(kd, "none", "");
+    const std::string pick_cut = "--select-link " + std::to_string(cut_link);
+    const std::string pick_shaft = "--select-link " + std::to_string(shaft_link);
+    const Image kd_cut = shot(kd, "kd-cut", pick_cut);
+    const Image kd_shaft = shot(kd, "kd-shaft", pick_shaft);
+    ASSERT_EQ(none.w, 200);
+    EXPECT_GT(mean_abs_diff(none, kd_cut), 0.2) << "selecting a kd link drew nothing";
+    // The HLCTS cells and the candidates add to the kd picture
+    const Image with_cells = shot(hlcts, "hlcts", pick_cut);
+    const Image with_candidates = shot(shaft, "shaft", pick_shaft);
+    EXPECT_GT(mean_abs_diff(kd_cut, with_cells), 0.2) << "no HLCTS cells drawn";
+    EXPECT_GT(mean_abs_diff(kd_shaft, with_candidates), 0.2) << "no candidates drawn";
+    // Candidates are tinted magenta or violet (blue well above green): where
+    // the pictures differ, blue gains on green
+    std::size_t changed = 0, tinted = 0;
+    for (std::size_t i = 0;
+         i + 2 < kd_shaft.rgb.size() && i + 2 < with_candidates.rgb.size(); i += 3) {
+        const unsigned char* a = &kd_shaft.rgb[i];
+        const unsigned char* b = &with_candidates.rgb[i];
+        if (std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) < 30)
+            continue;
+        ++changed;
+        tinted += (b[2] - b[1]) > (a[2] - a[1]) + 20;
+    }
+    EXPECT_GT(changed, 100u);
+    EXPECT_GT(tinted, changed * 3 / 4)
+        << tinted << " of " << changed << " changed pixels";
+}
+
 // ------------------------------------------------------------ bad input ---
 
 /// Exit status 2, one line on stderr naming the file, no VTK trace.
@@ -794,6 +905,37 @@ TEST(ViewerBadInput, BadLinksFile) {
         run_viewer_no_x(quote(vtp.string()) + " --links " + quote(links.string()) +
                         " --screenshot " + quote((d / "never.png").string())),
         links);
+    // Oracle ranges must lie inside their flat array, and that array must exist
+    const std::string ranges =
+        "<DataArray type=\"Int64\" Name=\"oracle_first\" format=\"ascii\">0 1 2 "
+        "3</DataArray>\n<DataArray type=\"Int32\" Name=\"oracle_count\" "
+        "format=\"ascii\">1 1 1 1</DataArray>\n";
+    auto candidates = [](int n) {
+        std::string a =
+            "<DataArray type=\"Int32\" Name=\"shaft_candidates\" "
+            "NumberOfTuples=\"" +
+            std::to_string(n) + "\" format=\"ascii\">";
+        for (int i = 0; i < n; ++i) a += std::to_string(i) + " ";
+        return a + "</DataArray>\n";
+    };
+    const fs::path short_flat = d / "short-candidates.links.vtp",
+                   no_flat = d / "no-candidates.links.vtp",
+                   good = d / "candidates.links.vtp";
+    write_links(short_flat, m, ranges, candidates(3));
+    write_links(no_flat, m, ranges);
+    write_links(good, m, ranges, candidates(4));
+    for (const fs::path& f : {short_flat, no_flat}) {
+        SCOPED_TRACE(f.filename().string());
+        expect_clean_failure(
+            run_viewer_no_x(quote(vtp.string()) + " --links " + quote(f.string()) +
+                            " --screenshot " + quote((d / "never.png").string())),
+            f);
+    }
+    // The consistent one gets past reading (to the missing display)
+    EXPECT_EQ(run_viewer_no_x(quote(vtp.string()) + " --links " + quote(good.string()) +
+                              " --screenshot " + quote((d / "never.png").string()))
+                  .status,
+              1);
     // A good file without any display: one clear line, status 1, no crash
     const RunResult r = run_viewer_no_x(quote(vtp.string()) + " --screenshot " +
                                         quote((d / "never.png").string()));

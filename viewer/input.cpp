@@ -13,6 +13,7 @@
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkDataSet.h>
+#include <vtkFieldData.h>
 #include <vtkGenericDataObjectReader.h>
 #include <vtkIdList.h>
 #include <vtkLogger.h>
@@ -221,7 +222,7 @@ std::vector<std::string> take_vtk_errors() {
 vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
     vtkSmartPointer<vtkPolyData> data = read_any(file, false);
     cell_array(file, data, "radiosity", 3, true);
-    for (const char* name : {"level", "patch_id", "element_id"})
+    for (const char* name : {"level", "patch_id", "primitive_id", "element_id"})
         cell_array(file, data, name, 1, false);
     for (const char* name : {"emission", "reflectance"})
         cell_array(file, data, name, 3, false);
@@ -241,6 +242,41 @@ vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file) {
     for (const char* name : {"form_factor", "source_element", "receiver_element"})
         cell_array(file, data, name, 1, true);
     cell_array(file, data, "visibility", 1, false);
+    vtkDataArray* first = cell_array(file, data, "oracle_first", 1, false);
+    vtkDataArray* count = cell_array(file, data, "oracle_count", 1, false);
+    if ((first == nullptr) != (count == nullptr))
+        throw ViewerInputError(file, "has only one of 'oracle_first' and 'oracle_count'");
+    if (first == nullptr) return data;
+    // The ranges must lie in the one flat array of the oracle
+    vtkFieldData* fd = data->GetFieldData();
+    vtkDataArray* cells = fd->GetArray("hlcts_cells");
+    vtkDataArray* candidates = fd->GetArray("shaft_candidates");
+    if ((cells == nullptr) == (candidates == nullptr))
+        throw ViewerInputError(file,
+                               "'oracle_first' needs exactly one of the field-data "
+                               "arrays 'hlcts_cells' and 'shaft_candidates'");
+    vtkDataArray* flat = cells ? cells : candidates;
+    if (flat->GetNumberOfComponents() != (cells ? 6 : 1))
+        throw ViewerInputError(file, std::string("field-data array '") + flat->GetName() +
+                                         "' must have " +
+                                         (cells ? "6 components" : "1 component"));
+    for (const char* name : {"hlcts_kind", "shaft_boundary"}) {
+        vtkDataArray* a = fd->GetArray(name);
+        if (a && (a->GetNumberOfComponents() != 1 ||
+                  a->GetNumberOfTuples() != flat->GetNumberOfTuples()))
+            throw ViewerInputError(file, std::string("field-data array '") + name +
+                                             "' must have one value per entry of '" +
+                                             flat->GetName() + "'");
+    }
+    const double size = static_cast<double>(flat->GetNumberOfTuples());
+    for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
+        const double f = first->GetComponent(l, 0), n = count->GetComponent(l, 0);
+        if (!(f >= 0 && n >= 0 && f + n <= size))
+            throw ViewerInputError(file, "link " + std::to_string(l) +
+                                             ": 'oracle_first'/'oracle_count' lie "
+                                             "outside '" +
+                                             flat->GetName() + "'");
+    }
     return data;
 }
 

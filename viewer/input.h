@@ -38,8 +38,11 @@ vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file);
 
 /// Reads a links file (same formats): line cells with cell data
 /// `form_factor`, `source_element`, `receiver_element` (1 component each) and
-/// optionally `visibility`. Throws ViewerInputError when that is not what the
-/// file holds.
+/// optionally `visibility`, and optionally the oracle's per-link details:
+/// cell data `oracle_first`, `oracle_count` giving ranges inside field data
+/// `hlcts_cells` (6 components) or `shaft_candidates` (1 component), with
+/// optional `hlcts_kind` / `shaft_boundary` alongside. Throws
+/// ViewerInputError when that is not what the file holds.
 vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file);
 
 }  // namespace lcts::view

@@ -10,6 +10,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCoordinate.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkIdList.h>
 #include <vtkInteractorStyleTrackballCamera.h>
@@ -19,7 +20,9 @@
 #include <vtkPoints.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
+#include <vtkStringArray.h>
 #include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkVariant.h>
 
 #include "convex_hull.h"
@@ -75,6 +78,39 @@ vtkSmartPointer<vtkScalarBarActor> make_bar(vtkLookupTable* lut, const char* tit
     return bar;
 }
 
+// Colours of the oracle details (README: "Oracle details")
+constexpr unsigned char k_inner_colour[3] = {60, 200, 255};     // HLCTS interior node
+constexpr unsigned char k_leaf_colour[3] = {255, 70, 70};       // leaf with primitives
+constexpr unsigned char k_empty_colour[3] = {150, 150, 150};    // empty leaf or run
+constexpr unsigned char k_blocker_colour[3] = {255, 40, 230};   // shaft blocker
+constexpr unsigned char k_boundary_colour[3] = {120, 90, 255};  // boundary primitive
+
+vtkSmartPointer<vtkUnsignedCharArray> colour_array() {
+    auto a = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    a->SetName("colour");
+    a->SetNumberOfComponents(3);
+    return a;
+}
+
+/// "1 cell", "7 cells".
+std::string count_of(long long n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+/// An actor drawing its input's cell colours as they are (no lighting, not
+/// pickable), hidden at first.
+vtkSmartPointer<vtkActor> direct_colour_actor() {
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetScalarModeToUseCellData();
+    mapper->SetColorModeToDirectScalars();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->LightingOff();
+    actor->PickableOff();
+    actor->VisibilityOff();
+    return actor;
+}
+
 }  // namespace
 
 SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
@@ -89,6 +125,10 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     vtkDataArray* ids = m_solution->GetCellData()->GetArray("element_id");
     for (vtkIdType c = 0; c < m_solution->GetNumberOfCells(); ++c)
         m_cell_of_element[ids ? static_cast<long long>(ids->GetComponent(c, 0)) : c] = c;
+    if (vtkDataArray* prims = m_solution->GetCellData()->GetArray("primitive_id"))
+        for (vtkIdType c = 0; c < m_solution->GetNumberOfCells(); ++c)
+            m_cells_of_primitive[static_cast<long long>(prims->GetComponent(c, 0))]
+                .push_back(c);
     if (m_links) {
         vtkDataArray* src = m_links->GetCellData()->GetArray("source_element");
         vtkDataArray* rcv = m_links->GetCellData()->GetArray("receiver_element");
@@ -167,6 +207,14 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_shaft->GetProperty()->LightingOff();
     m_shaft->PickableOff();
     m_shaft->VisibilityOff();
+    // Oracle details: HLCTS cells as wireframe boxes; shaft candidates as
+    // translucent tints drawn just in front of their elements
+    m_cut_cells = direct_colour_actor();
+    m_cut_cells->GetProperty()->SetLineWidth(2.0);
+    m_candidates = direct_colour_actor();
+    m_candidates->GetProperty()->SetOpacity(0.55);
+    m_candidates->GetMapper()->SetRelativeCoincidentTopologyPolygonOffsetParameters(-2,
+                                                                                    -2);
 
     // Key help bottom left, status top left, pick information top right
     for (int i = 0; i < 3; ++i) {
@@ -188,8 +236,8 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_renderer = vtkSmartPointer<vtkRenderer>::New();
     m_renderer->SetBackground(0.08, 0.08, 0.1);
     for (vtkProp* p : std::initializer_list<vtkProp*>{
-             m_surface, m_links_actor, m_highlight, m_shaft, m_surface_bar, m_links_bar,
-             m_text[0], m_text[1], m_text[2]})
+             m_surface, m_candidates, m_links_actor, m_highlight, m_cut_cells, m_shaft,
+             m_surface_bar, m_links_bar, m_text[0], m_text[1], m_text[2]})
         m_renderer->AddViewProp(p);
 
     m_picker = vtkSmartPointer<vtkCellPicker>::New();
@@ -402,6 +450,7 @@ bool SolutionView::select_element(long long element_id) {
     m_selected_element = element_id;
     m_selected_link.reset();
     m_shaft->VisibilityOff();
+    hide_oracle_detail();
     set_highlight({cell_polygon(cell)}, -1);
     show_links_of(element_id);
 
@@ -503,6 +552,8 @@ bool SolutionView::select_link(long long link) {
         vis ? std::to_string(vis->GetComponent(link, 0)).c_str() : "n/a", faces.size(),
         polygons.size() == 2 ? "" : " (an interior element: no polygon)");
     m_info = line;
+    const std::string detail = show_oracle_detail(link);
+    if (!detail.empty()) m_info += "\n" + detail;
     update_status();
     return true;
 }
@@ -515,8 +566,110 @@ void SolutionView::clear_selection() {
     m_links_bar->VisibilityOff();
     m_highlight->VisibilityOff();
     m_shaft->VisibilityOff();
+    hide_oracle_detail();
     m_info.clear();
     update_status();
+}
+
+void SolutionView::hide_oracle_detail() {
+    m_cut_cells->VisibilityOff();
+    m_candidates->VisibilityOff();
+}
+
+std::string SolutionView::show_oracle_detail(vtkIdType link) {
+    hide_oracle_detail();
+    vtkStringArray* method = vtkStringArray::SafeDownCast(
+        m_links->GetFieldData()->GetAbstractArray("visibility_method"));
+    const std::string name =
+        method && method->GetNumberOfValues() > 0 ? method->GetValue(0) : "";
+    vtkDataArray* first = m_links->GetCellData()->GetArray("oracle_first");
+    vtkDataArray* count = m_links->GetCellData()->GetArray("oracle_count");
+    if (first == nullptr) {
+        if (name.empty()) return "";
+        return "visibility: " + name + " (no per-link details)";
+    }
+    const auto f = static_cast<vtkIdType>(first->GetComponent(link, 0));
+    const auto n = static_cast<vtkIdType>(count->GetComponent(link, 0));
+    if (m_links->GetFieldData()->GetArray("hlcts_cells")) return show_cut_cells(f, n);
+    return show_candidates(f, n);
+}
+
+std::string SolutionView::show_cut_cells(vtkIdType first, vtkIdType count) {
+    // One wireframe box (12 edges) per cut entry, coloured by its kind
+    vtkFieldData* fd = m_links->GetFieldData();
+    vtkDataArray* boxes = fd->GetArray("hlcts_cells");
+    vtkDataArray* kinds = fd->GetArray("hlcts_kind");
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> lines;
+    auto colours = colour_array();
+    int per_kind[3] = {0, 0, 0};
+    for (vtkIdType i = first; i < first + count; ++i) {
+        double b[6];
+        boxes->GetTuple(i, b);
+        const vtkIdType p0 = points->GetNumberOfPoints();
+        for (int c = 0; c < 8; ++c)
+            points->InsertNextPoint(b[(c & 1) ? 3 : 0], b[(c & 2) ? 4 : 1],
+                                    b[(c & 4) ? 5 : 2]);
+        const int kind = kinds ? static_cast<int>(kinds->GetComponent(i, 0)) : 0;
+        const unsigned char* rgb = kind == 1   ? k_leaf_colour
+                                   : kind == 2 ? k_empty_colour
+                                               : k_inner_colour;
+        ++per_kind[std::clamp(kind, 0, 2)];
+        // Corners differing in one bit (axis) are joined by an edge
+        for (int c = 0; c < 8; ++c)
+            for (int axis = 0; axis < 3; ++axis)
+                if ((c & (1 << axis)) == 0) {
+                    const vtkIdType seg[2] = {p0 + c, p0 + (c | (1 << axis))};
+                    lines->InsertNextCell(2, seg);
+                    colours->InsertNextTypedTuple(rgb);
+                }
+    }
+    vtkNew<vtkPolyData> wire;
+    wire->SetPoints(points);
+    wire->SetLines(lines);
+    wire->GetCellData()->SetScalars(colours);
+    vtkPolyDataMapper::SafeDownCast(m_cut_cells->GetMapper())->SetInputData(wire);
+    m_cut_cells->SetVisibility(count > 0);
+    std::string line = "HLCTS: " + count_of(count, "cell", "cells");
+    if (kinds)
+        line += ": " + count_of(per_kind[0], "interior node", "interior nodes") + ", " +
+                count_of(per_kind[1], "leaf", "leaves") + ", " +
+                std::to_string(per_kind[2]) + " empty";
+    return line;
+}
+
+std::string SolutionView::show_candidates(vtkIdType first, vtkIdType count) {
+    // The leaf elements of every candidate primitive, tinted
+    vtkFieldData* fd = m_links->GetFieldData();
+    vtkDataArray* prims = fd->GetArray("shaft_candidates");
+    vtkDataArray* boundary = fd->GetArray("shaft_boundary");
+    vtkNew<vtkCellArray> polys;
+    vtkNew<vtkIdList> ids;
+    auto colours = colour_array();
+    long long on_boundary = 0;
+    for (vtkIdType i = first; i < first + count; ++i) {
+        const bool edge = boundary && boundary->GetComponent(i, 0) != 0.0;
+        on_boundary += edge;
+        const auto it =
+            m_cells_of_primitive.find(static_cast<long long>(prims->GetComponent(i, 0)));
+        if (it == m_cells_of_primitive.end()) continue;
+        for (const vtkIdType c : it->second) {
+            m_solution->GetCellPoints(c, ids);
+            polys->InsertNextCell(ids);
+            colours->InsertNextTypedTuple(edge ? k_boundary_colour : k_blocker_colour);
+        }
+    }
+    vtkNew<vtkPolyData> tint;
+    tint->SetPoints(m_solution->GetPoints());
+    tint->SetPolys(polys);
+    tint->GetCellData()->SetScalars(colours);
+    vtkPolyDataMapper::SafeDownCast(m_candidates->GetMapper())->SetInputData(tint);
+    m_candidates->SetVisibility(polys->GetNumberOfCells() > 0);
+    std::string line = "shaft oracle: " + count_of(count, "candidate", "candidates") +
+                       " (" + std::to_string(on_boundary) + " boundary), " +
+                       count_of(polys->GetNumberOfCells(), "element", "elements");
+    if (m_cells_of_primitive.empty()) line += " (no primitive_id in the solution)";
+    return line;
 }
 
 void SolutionView::pick(int x, int y) {

@@ -1,6 +1,8 @@
 #pragma once
 // The viewer's scene: a radiosity solution drawn with tone-mapped Gouraud
-// shading, element selection, its links and the shaft of a picked link.
+// shading, element selection, its links, and the shaft of a picked link with
+// what the visibility oracle based the link's answer on (HLCTS cells, shaft
+// candidates).
 
 #include <array>
 #include <optional>
@@ -60,8 +62,10 @@ class SolutionView {
     /// Selects the element with this `element_id` (the cell index when the
     /// file has no element_id array) and shows its links. False when unknown.
     bool select_element(long long element_id);
-    /// Selects link cell `link` of the links file, shows its two elements and
-    /// its shaft. False when out of range or there are no links.
+    /// Selects link cell `link` of the links file, shows its two elements, its
+    /// shaft and, when the links file has them, its HLCTS cells (wireframe
+    /// boxes) or shaft candidates (tinted elements). False when out of range
+    /// or there are no links.
     bool select_link(long long link);
     /// Removes selection, links and shaft.
     void clear_selection();
@@ -78,6 +82,11 @@ class SolutionView {
     void update_status();
     void show_links_of(long long element_id);
     void set_highlight(const std::vector<std::vector<Point3>>& polygons, vtkIdType link);
+    // Draws the oracle's details of `link`; returns the status line about them.
+    std::string show_oracle_detail(vtkIdType link);
+    std::string show_cut_cells(vtkIdType first, vtkIdType count);
+    std::string show_candidates(vtkIdType first, vtkIdType count);
+    void hide_oracle_detail();
     std::vector<Point3> cell_polygon(vtkIdType cell) const;
     long long element_of_cell(vtkIdType cell) const;
 
@@ -89,6 +98,7 @@ class SolutionView {
 
     std::unordered_map<long long, vtkIdType> m_cell_of_element;
     std::unordered_map<long long, std::vector<vtkIdType>> m_links_of_element;
+    std::unordered_map<long long, std::vector<vtkIdType>> m_cells_of_primitive;
     std::vector<vtkIdType> m_shown_links;  // shown link cell → links file cell
     std::optional<long long> m_selected_element;
     std::optional<long long> m_selected_link;
@@ -96,6 +106,7 @@ class SolutionView {
     vtkSmartPointer<vtkRenderer> m_renderer;
     vtkSmartPointer<vtkPolyDataMapper> m_surface_mapper, m_links_mapper;
     vtkSmartPointer<vtkActor> m_surface, m_links_actor, m_highlight, m_shaft;
+    vtkSmartPointer<vtkActor> m_cut_cells, m_candidates;  // oracle details
     vtkSmartPointer<vtkLookupTable> m_surface_lut, m_links_lut;
     vtkSmartPointer<vtkScalarBarActor> m_surface_bar, m_links_bar;
     std::array<vtkSmartPointer<vtkTextActor>, 3> m_text;  // help, status, info
