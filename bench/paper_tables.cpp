@@ -1,10 +1,12 @@
 // Reproduces Tables 1–3 and Figure 8 of Havran & Bittner 2000 (LCTS) on the eight
 // SPD scenes and writes them, beside the paper's numbers, as Markdown.
 //
-//   bench_paper_tables [--spd DIR] [--out DIR] [--res N] [--teapot-max N]
-//                      [--threads N] [--preset paper|default|both]
+//   bench_paper_tables [--spd DIR] [--out DIR] [--res N] [--res-high N]
+//                      [--teapot-max N] [--threads N] [--preset paper|default|both]
 //
-// DIR defaults: --spd ../shared/data/spd, --out docs/results. Times are wall
+// DIR defaults: --spd ../shared/data/spd, --out docs/results. Table 2 is at
+// --res (1024) and, for the paper preset, η again at --res-high (4096; 0 skips
+// it); Table 3 runs teapot from 256² to --teapot-max (4096). Times are wall
 // clock of the ray shooting only (LCTS construction included, shading excluded).
 
 #include <tbb/global_control.h>
@@ -31,8 +33,11 @@ namespace {
 
 const char* kScenes[] = {"balls", "gears",  "lattice", "mount",
                          "rings", "teapot", "tetra",   "tree"};
+// The kd methods first (the plot draws them), then Embree as one coherent
+// rtcIntersect1M stream per 16×16 block and as one rtcIntersect1 call per ray.
 const char* kMethods[] = {"hierarchical", "rope",     "slcts-1d", "hlcts-1d",
-                          "slcts-2d",     "hlcts-2d", "embree"};
+                          "slcts-2d",     "hlcts-2d", "embree",   "embree-1"};
+constexpr int kKdMethods = 6;
 
 // The paper's Table 2 (scenes in kScenes order; fluid omitted).
 struct PaperRow {
@@ -93,8 +98,23 @@ const std::map<std::string, std::vector<double>> kPaperT3Eta = {
     {"slcts-2d", {0.930, 0.883, 0.846, 0.809, 0.796}},
     {"hlcts-2d", {0.969, 0.90, 0.838, 0.784, 0.751}}};
 
+// Embree's single-ray entry point, one rtcIntersect1 call per primary ray.
+class SingleRayEmbreeTracer final : public BlockTracer {
+  public:
+    explicit SingleRayEmbreeTracer(const EmbreeScene& scene) : m_scene(scene) {}
+    void trace(const PixelBlock&, std::span<const Ray> rays, std::span<Hit> hits,
+               TraversalCounters&) const override {
+        m_scene.closest_hits(rays, hits, EmbreePath::Single, /*coherent=*/false);
+    }
+    bool has_counters() const override { return false; }
+
+  private:
+    const EmbreeScene& m_scene;
+};
+
 struct Run {
     double tspr = 0, isect = 0, seconds = 0, gamma = 0;
+    double build_seconds = 0;  ///< LCTS construction (part of `seconds`)
     std::uint64_t mism = 0, built = 0;
     bool counters = true;
 };
@@ -107,7 +127,9 @@ Run run_method(const Scene& scene, const KdTree& tree, const EmbreeScene* embree
     Run out;
     std::unique_ptr<BlockTracer> tracer;
     LctsTracer* lt = nullptr;
-    if (m == "hierarchical" || m == "rope" || m == "embree") {
+    if (m == "embree-1") {
+        tracer = std::make_unique<SingleRayEmbreeTracer>(*embree);
+    } else if (m == "hierarchical" || m == "rope" || m == "embree") {
         RenderAccel acc;
         acc.kd = &tree;
         acc.embree = embree;
@@ -131,6 +153,7 @@ Run run_method(const Scene& scene, const KdTree& tree, const EmbreeScene* embree
     out.seconds = r.stats.seconds_ray_shooting;
     if (lt) {
         out.gamma = lt->stats().gamma();
+        out.build_seconds = lt->stats().seconds;
         out.built = lt->stats().built;
         if (coherence) *coherence = lt->coherence_image(r.image);
     }
@@ -148,7 +171,7 @@ std::string f3(double v) {
 
 int main(int argc, char** argv) {
     std::filesystem::path spd = "../shared/data/spd", out = "docs/results";
-    int res = 1024, teapot_max = 2048, threads = 1;
+    int res = 1024, res_high = 4096, teapot_max = 4096, threads = 1;
     std::string presets = "both";
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i], v = argv[i + 1];
@@ -158,6 +181,8 @@ int main(int argc, char** argv) {
             out = v;
         else if (a == "--res")
             res = std::atoi(v.c_str());
+        else if (a == "--res-high")
+            res_high = std::atoi(v.c_str());
         else if (a == "--teapot-max")
             teapot_max = std::atoi(v.c_str());
         else if (a == "--threads")
@@ -184,7 +209,8 @@ int main(int argc, char** argv) {
     if (presets != "paper") ps.push_back(KdPreset::Default);
     for (KdPreset preset : ps) {
         const std::string pname = preset == KdPreset::Paper ? "paper" : "default";
-        std::map<std::string, std::vector<Run>> runs;
+        std::map<std::string, std::vector<Run>> runs, runs_high;
+        const bool high = pname == "paper" && res_high > 0;
         std::vector<std::uint32_t> leaves, objects;
         std::vector<std::string> types;
         for (int s = 0; s < 8; ++s) {
@@ -210,6 +236,13 @@ int main(int argc, char** argv) {
                 if (fig8) write_png(out / "figure8-mount.png", coh);
                 std::fprintf(stderr, "%s %s %s tspr %.2f %.3fs\n", pname.c_str(),
                              kScenes[s], m, runs[m].back().tspr, runs[m].back().seconds);
+            }
+            for (int mi = 0; high && mi < kKdMethods; ++mi) {
+                const char* m = kMethods[mi];
+                runs_high[m].push_back(
+                    run_method(scene, tree, nullptr, m, res_high, nullptr, nullptr));
+                std::fprintf(stderr, "%s %s %s at %d² %.3fs\n", pname.c_str(),
+                             kScenes[s], m, res_high, runs_high[m].back().seconds);
             }
         }
         md << "## kd-tree preset `" << pname << "`\n\n### Table 1: scenes\n\n"
@@ -259,9 +292,25 @@ int main(int argc, char** argv) {
             row(
                 "η", [&](int s) { return rr[s].seconds / hier[s].seconds; },
                 has_paper ? kPaper.at(m).eta1024 : nullptr);
+            if (high && has_paper && std::string(m) != "hierarchical") {
+                const std::string label = "η at " + std::to_string(res_high) + "²";
+                row(
+                    label.c_str(),
+                    [&](int s) {
+                        return runs_high[m][s].seconds / runs_high["hierarchical"][s].seconds;
+                    },
+                    kPaper.at(m).eta4096);
+            }
             if (std::string(m).find("lcts") != std::string::npos) {
                 row(
-                    "Mrays/s ÷ Embree",
+                    "LCTS build ÷ τ",
+                    [&](int s) { return rr[s].build_seconds / rr[s].seconds; }, nullptr);
+                row(
+                    "Mrays/s ÷ rtcIntersect1",
+                    [&](int s) { return runs["embree-1"][s].seconds / rr[s].seconds; },
+                    nullptr);
+                row(
+                    "Mrays/s ÷ rtcIntersect1M",
                     [&](int s) { return runs["embree"][s].seconds / rr[s].seconds; },
                     nullptr);
             }
@@ -273,7 +322,7 @@ int main(int argc, char** argv) {
         {
             const char* lm[] = {"slcts-1d", "hlcts-1d", "slcts-2d", "hlcts-2d"};
             md << "\n### Goals\n\n| method | scenes with α ≤ paper | worst α − paper α | "
-                  "mean η | mean throughput ÷ Embree |\n|---|---|---|---|---|\n";
+                  "mean η | mean throughput ÷ rtcIntersect1 |\n|---|---|---|---|---|\n";
             double best_eta = 1e30;
             std::string best;
             for (const char* m : lm) {
@@ -285,7 +334,7 @@ int main(int argc, char** argv) {
                     if (d <= 0) ++ok;
                     worst = std::max(worst, d);
                     eta += runs[m][s].seconds / hier[s].seconds / 8;
-                    emb += runs["embree"][s].seconds / runs[m][s].seconds / 8;
+                    emb += runs["embree-1"][s].seconds / runs[m][s].seconds / 8;
                 }
                 if (eta < best_eta) {
                     best_eta = eta;
@@ -327,9 +376,6 @@ int main(int argc, char** argv) {
                   "hlcts-2d](alpha-eta-"
                << pname << ".png)\n";
         }
-        md << "\nη at 4096² was not measured (a 4096² run of all scenes and methods "
-              "does not fit in a few minutes here); the paper's η₄₀₉₆ is in "
-              "Table 3's last column for teapot.\n\n";
         // Table 3: teapot by resolution
         if (pname == "paper") {
             md << "### Table 3: teapot by resolution (α, η: ours / paper)\n\n| method |";
@@ -342,15 +388,14 @@ int main(int argc, char** argv) {
             const Scene scene = load_scene(spd / "teapot.nff");
             const KdTree tree(scene.geometry, params_for(preset));
             std::map<std::string, std::vector<Run>> t3;
-            for (const char* m : kMethods) {
-                if (std::string(m) == "embree") continue;
+            for (int mi = 0; mi < kKdMethods; ++mi) {
+                const char* m = kMethods[mi];
                 for (int r : rs)
                     t3[m].push_back(
                         run_method(scene, tree, nullptr, m, r, nullptr, nullptr));
             }
-            for (const char* m : kMethods) {
-                if (std::string(m) == "embree" || std::string(m) == "hierarchical")
-                    continue;
+            for (int mi = 1; mi < kKdMethods; ++mi) {
+                const char* m = kMethods[mi];
                 md << "| " << m << " |";
                 for (std::size_t i = 0; i < rs.size(); ++i) {
                     const double a = t3[m][i].tspr / t3["hierarchical"][i].tspr;
@@ -365,29 +410,40 @@ int main(int argc, char** argv) {
             for (std::size_t i = 0; i < rs.size(); ++i)
                 md << " " << rs[i] << "²: " << f3(t3["hierarchical"][i].tspr);
             md << ".\n\n";
+            double best_alpha = 1e30;
+            std::string best;
+            for (int mi = 2; mi < kKdMethods; ++mi) {
+                const char* m = kMethods[mi];
+                const double al = t3[m].back().tspr / t3["hierarchical"].back().tspr;
+                if (al < best_alpha) best_alpha = al, best = m;
+            }
+            md << "Lowest α at " << rs.back() << "²: " << best << " with "
+               << f3(best_alpha) << " (goal at 4096²: ≤ 0.15; paper 0.177 for "
+               << "hlcts-1d).\n\n";
         }
     }
-    md << "\n## Where we fall short, and why\n\n- **α above the paper's on most "
-          "scenes.** Our `paper`-preset trees differ from the paper's (Table 1: fewer "
-          "leaves on most scenes, more on teapot) and our hierarchical TSPR is already "
-          "10–20 % lower than the paper's, so there are fewer steps to save; on teapot "
-          "the tree has 2.2× the paper's leaves and 3.4× its intersections per ray. Our "
-          "cuts also stop wherever a boundary-ray decision lies within the traversal "
-          "tolerance plus a floating-point margin of a split plane (the black lines in "
-          "Figure 8) — the price of exactness. HLCTS-1D is below the paper on gears and "
-          "rings, within 0.035 on balls, lattice, mount and tree, and 0.07 and 0.13 "
-          "above on tetra and teapot.\n- **η above 1.** The LCTS methods do fewer "
-          "traversal steps but more work per ray than TA_B^rec here: every LCTS is built "
-          "by a constrained DFS over 2–4 traversal trees with per-node range checks, "
-          "sample rays are recorded (allocating records), and traversal from a cut "
-          "computes entry/exit points per entry. On a modern CPU a traversal step costs "
-          "a few nanoseconds (on the paper's R10000 it was far more), so the "
-          "construction is not repaid. The machine was shared with other builds while "
-          "this ran, so τ and η vary by up to ±30 % between runs; α and TSPR are exact "
-          "counts.\n- **Embree** (coherent rtcIntersect1M per 16×16 block) is 4–8× "
-          "faster than every kd method here.\n- **4096²** was not run: all scenes × "
-          "methods at 4096² take far longer than the few minutes this benchmark is "
-          "allowed. Table 3 stops at 2048².\n\n";
+    md << "\n## Where we fall short, and why\n\n- **α above the paper's.** Our "
+          "`paper`-preset trees differ from the paper's (Table 1) and our hierarchical "
+          "TSPR is already lower than the paper's on most scenes, so there are fewer "
+          "steps to save. More importantly our cuts stop wherever a boundary-ray "
+          "decision lies within the traversal tolerance plus a floating-point margin of "
+          "a split plane (the black lines in Figure 8), and only descend where every "
+          "boundary ray's entry and exit are provably on one side of a split: agreeing "
+          "decisions alone would let inner rays of the frustum differ. That is the price "
+          "of returning exactly what TA_B^rec returns; γ (share of LCTSs with a leaf) is "
+          "accordingly below the paper's.\n- **η above 1.** The rows `LCTS build ÷ τ` "
+          "are the measured profile: the share of ray-shooting time spent constructing "
+          "LCTSs (constrained DFS over 2–4 traversal trees with per-node range checks, "
+          "recording the boundary rays). The rest is traversal from the cut, which saves "
+          "the steps α shows but computes entry/exit points per entry; on a current CPU "
+          "a TA_B^rec step costs a few nanoseconds (on the paper's R10000 far more), so "
+          "the steps saved do not repay the construction. τ and η are wall clock on a "
+          "shared 2-core machine and vary by up to ±30 % between runs; α and TSPR are "
+          "exact counts.\n- **Embree** (rtcIntersect1 per ray, or rtcIntersect1M per "
+          "16×16 block) is faster than every kd method here: see the `Mrays/s ÷` rows.\n"
+          "- **Resolutions.** η at 4096² and Table 3 up to 4096² are measured for the "
+          "`paper` preset (full images, every pixel); the `default` preset is measured "
+          "at 1024² only.\n\n";
     md << "![Figure 8: SLCTS-2D coherence on mount](figure8-mount.png)\n\n"
        << "Figure 8 colours: white sampling pixels, red a common sequence with ≥ 1 "
           "leaf, green termination object, blue known to hit nothing, black no LCTS.\n";
