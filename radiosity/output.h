@@ -50,7 +50,8 @@ void write_vtp(const std::filesystem::path& path, const Solution& sol,
 /// `visibility` (float32), `source_element`, `receiver_element` (int32) and the
 /// two elements' corners `source_polygon`, `receiver_polygon` (12 × float32;
 /// NaN fourth corner for triangles); field data `visibility_method` (one
-/// string, lcts::method_name). Links carrying details (Link::detail) add cell
+/// string, lcts::method_name) and `element_parent` (int32 per element id: the
+/// parent element, −1 for a patch's root). Links carrying details (Link::detail) add cell
 /// data `oracle_first` (int64), `oracle_count` (int32): each link's range in
 /// the field-data arrays of its oracle —
 /// hlcts: `hlcts_cells` (6 × float32: xmin, ymin, zmin, xmax, ymax, zmax of a

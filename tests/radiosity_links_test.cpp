@@ -311,5 +311,27 @@ TEST(LinksFile, OracleArraysAreConsistent) {
     fs::remove_all(temp_dir());
 }
 
+// Field data `element_parent`: the solver's hierarchy, one entry per element.
+TEST(LinksFile, ElementParentIsTheSolversHierarchy) {
+    const Solution sol = cornell().solve(VisibilityMethod::Kd, false);
+    const fs::path path = temp_dir() / "parents.links.vtp";
+    write_links_vtp(path, sol);
+    const auto data = read_vtp(path);
+    vtkDataArray* parent = data->GetFieldData()->GetArray("element_parent");
+    ASSERT_NE(parent, nullptr);
+    ASSERT_EQ(parent->GetNumberOfComponents(), 1);
+    ASSERT_EQ(parent->GetNumberOfTuples(), static_cast<vtkIdType>(sol.elements.size()));
+    std::size_t roots = 0, interior_receivers = 0;
+    for (std::size_t e = 0; e < sol.elements.size(); ++e) {
+        const auto p = static_cast<std::int32_t>(parent->GetComponent(e, 0));
+        EXPECT_EQ(p, sol.elements[e].parent) << "element " << e;
+        roots += p < 0;
+        if (!sol.elements[e].leaf() && !sol.links[e].empty()) ++interior_receivers;
+    }
+    EXPECT_EQ(roots, sol.patches.size()) << "one root per patch";
+    EXPECT_GT(interior_receivers, 0u) << "no interior element receives links";
+    fs::remove_all(temp_dir());
+}
+
 }  // namespace
 }  // namespace radiosity
