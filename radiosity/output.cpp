@@ -373,7 +373,8 @@ void write_links_vtp(const std::filesystem::path& path, const Solution& sol,
     data->GetFieldData()->AddArray(method);
     // The element hierarchy, so that a viewer can gather the links of a
     // leaf's ancestors: most of what a leaf receives arrives through them.
-    auto parent = int_array("element_parent", static_cast<vtkIdType>(sol.elements.size()));
+    auto parent =
+        int_array("element_parent", static_cast<vtkIdType>(sol.elements.size()));
     for (std::size_t e = 0; e < sol.elements.size(); ++e)
         parent->SetValue(static_cast<vtkIdType>(e), sol.elements[e].parent);
     data->GetFieldData()->AddArray(parent);

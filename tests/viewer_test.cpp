@@ -2,11 +2,14 @@
 // driven end to end — screenshots of a Cornell box (synthetic, and solved by
 // `radiosity solve` when that exists) checked pixel by pixel, the three input
 // formats, the camera options, links, shafts and the oracles' per-link
-// details, and bad input.
+// details, and bad input; the links a picked leaf shows (its own and its
+// ancestors') against the solver's hierarchy.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +26,7 @@
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
@@ -33,6 +37,10 @@
 #pragma GCC diagnostic pop
 
 #include "../viewer/convex_hull.h"
+#include "../viewer/link_selection.h"
+#include "lcts/scene/load.h"
+#include "radiosity/output.h"
+#include "radiosity/solver.h"
 
 namespace fs = std::filesystem;
 using lcts::view::convex_hull;
@@ -149,6 +157,49 @@ TEST(ConvexHull, DegenerateInput) {
     EXPECT_TRUE(convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}).empty());
     EXPECT_TRUE(convex_hull({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}).empty());
     EXPECT_TRUE(convex_hull({{0, 0, 0}, {1, 0, 0}}).empty());
+}
+
+// ------------------------------------------------------ link selection ---
+
+using lcts::view::LinkIndex;
+using lcts::view::LinkSelection;
+constexpr auto npos = std::string::npos;
+
+TEST(LinkSelection, HierarchyProblems) {
+    using lcts::view::hierarchy_problem;
+    EXPECT_EQ(hierarchy_problem({}), "");
+    EXPECT_EQ(hierarchy_problem({-1, 0, 0, 1, 1, -1, 5}), "");
+    EXPECT_NE(hierarchy_problem({-1, 7}).find("element 1 has parent 7"), npos);
+    EXPECT_NE(hierarchy_problem({-1, -2}).find("element 1 has parent -2"), npos);
+    EXPECT_NE(hierarchy_problem({0}).find("element 0 is its own ancestor"), npos);
+    EXPECT_NE(hierarchy_problem({-1, 2, 3, 1, 0}).find("is its own ancestor"), npos);
+}
+
+// Root 0 → 1 → 2 (the leaf picked), 3 a sibling of 2; 4–7 other roots.
+TEST(LinkSelection, OwnLinksAndTheAncestorsReceivedOnes) {
+    // Links (source → receiver): 0: 5 → 2 and 1: 2 → 4 the leaf's own; 2:
+    // 5 → 1 the parent's; 3: 6 → 0, 4: 7 → 0 the root's; 5: 2 → 1 received
+    // by the parent from the leaf itself (own, not repeated); 6: 5 → 3 the
+    // sibling's and 7: 1 → 5 sent by the parent (neither light the leaf)
+    const LinkIndex index({5, 2, 5, 6, 7, 2, 5, 1}, {2, 4, 1, 0, 0, 1, 3, 5},
+                          {-1, 0, 1, 1, -1, -1, -1, -1});
+    ASSERT_TRUE(index.has_hierarchy());
+    const LinkSelection s = index.select(2);
+    EXPECT_EQ(s.own, (std::vector<std::size_t>{0, 1, 5}));
+    ASSERT_EQ(s.ancestors.size(), 2u);
+    EXPECT_EQ(s.ancestors[0], (std::vector<std::size_t>{2}));     // the parent
+    EXPECT_EQ(s.ancestors[1], (std::vector<std::size_t>{3, 4}));  // the root
+    EXPECT_EQ(describe(s, true), "6 links: 3 own, 3 from 2 ancestors (level 0: 2, 1: 1)");
+    EXPECT_EQ(describe(s, false), "3 own links (l adds 3 from 2 ancestors)");
+    EXPECT_EQ(describe(index.select(0), true), "2 links: 2 own, no ancestors (a patch)");
+    EXPECT_TRUE(index.select(99).own.empty());
+    EXPECT_TRUE(index.select(99).ancestors.empty());
+    // Without a hierarchy: the own links only, and the text says why
+    const LinkIndex flat({5, 2, 5}, {2, 4, 1}, {});
+    const LinkSelection f = flat.select(2);
+    EXPECT_EQ(f.own, (std::vector<std::size_t>{0, 1}));
+    EXPECT_TRUE(f.ancestors.empty());
+    EXPECT_NE(describe(f, true).find("no element_parent"), npos) << describe(f, true);
 }
 
 // ------------------------------------------------- synthetic solutions ---
@@ -613,6 +664,112 @@ double mean_abs_diff(const Image& a, const Image& b) {
     return s / a.rgb.size();
 }
 
+// ------------------------------------------------ a solved hierarchy ---
+
+/// The Cornell box solved coarsely in this process, written as solution and
+/// links files in the test's directory.
+struct SolvedCornell {
+    radiosity::Solution sol;
+    fs::path vtp, links;
+};
+
+const SolvedCornell& solved_cornell() {
+    static const SolvedCornell c = [] {
+        const lcts::Scene scene =
+            lcts::load_scene(fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj");
+        radiosity::SolverParams p;
+        p.eps = 1e-3;  // a few thousand links, at every level
+        p.min_area = 1e-3;
+        SolvedCornell out{radiosity::solve(scene, p), temp_dir() / "hierarchy.vtp",
+                          temp_dir() / "hierarchy.links.vtp"};
+        radiosity::write_vtp(out.vtp, out.sol, radiosity::build_leaf_mesh(out.sol));
+        radiosity::write_links_vtp(out.links, out.sol);
+        return out;
+    }();
+    return c;
+}
+
+vtkSmartPointer<vtkPolyData> read_polydata(const fs::path& file) {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(file.string().c_str());
+    reader->Update();
+    return reader->GetOutput();
+}
+
+/// The links file's index, as the viewer builds it from the file's arrays.
+LinkIndex index_of_file(const fs::path& links) {
+    const auto data = read_polydata(links);
+    std::vector<long long> source, receiver, parent;
+    vtkDataArray* s = data->GetCellData()->GetArray("source_element");
+    vtkDataArray* r = data->GetCellData()->GetArray("receiver_element");
+    for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
+        source.push_back(static_cast<long long>(s->GetComponent(l, 0)));
+        receiver.push_back(static_cast<long long>(r->GetComponent(l, 0)));
+    }
+    if (vtkDataArray* p = data->GetFieldData()->GetArray("element_parent"))
+        for (vtkIdType e = 0; e < p->GetNumberOfTuples(); ++e)
+            parent.push_back(static_cast<long long>(p->GetComponent(e, 0)));
+    return LinkIndex(source, receiver, parent);
+}
+
+/// From the solution itself: the links (as links-file cells, in
+/// write_links_vtp's order: by receiver, then the receiver's list) that
+/// `element` receives or sends (`own`), and that its ancestors receive.
+struct ExpectedLinks {
+    std::vector<std::size_t> own, all;
+    std::size_t ancestors = 0;
+};
+
+ExpectedLinks expected_links(const radiosity::Solution& sol, std::uint32_t element) {
+    std::vector<std::uint32_t> chain;  // the element and its ancestors
+    for (std::int64_t e = element; e >= 0; e = sol.elements[e].parent)
+        chain.push_back(static_cast<std::uint32_t>(e));
+    ExpectedLinks out;
+    out.ancestors = chain.size() - 1;
+    std::size_t cell = 0;
+    for (std::uint32_t r = 0; r < sol.links.size(); ++r)
+        for (const radiosity::Link& link : sol.links[r]) {
+            const bool own = r == element || link.source == element;
+            const bool inherited =
+                std::find(chain.begin(), chain.end(), r) != chain.end();
+            if (own) out.own.push_back(cell);
+            if (own || inherited) out.all.push_back(cell);
+            ++cell;
+        }
+    return out;
+}
+
+/// Own and ancestors' links together, ascending.
+std::vector<std::size_t> all_links(const LinkSelection& s) {
+    std::vector<std::size_t> all = s.own;
+    for (const auto& a : s.ancestors) all.insert(all.end(), a.begin(), a.end());
+    std::sort(all.begin(), all.end());
+    return all;
+}
+
+// Every leaf of the solved Cornell box: the viewer's selection from the links
+// file is exactly what the solver's hierarchy and links say.
+TEST(LinkSelection, EveryLeafOfASolvedSceneGetsItsAncestorsLinks) {
+    const SolvedCornell& c = solved_cornell();
+    const LinkIndex index = index_of_file(c.links);
+    ASSERT_TRUE(index.has_hierarchy());
+    std::size_t own = 0, inherited = 0, leaves = 0;
+    for (const std::uint32_t leaf : c.sol.leaves()) {
+        SCOPED_TRACE("leaf " + std::to_string(leaf));
+        const LinkSelection s = index.select(leaf);
+        const ExpectedLinks e = expected_links(c.sol, leaf);
+        EXPECT_EQ(s.own, e.own);
+        EXPECT_EQ(all_links(s), e.all);
+        EXPECT_EQ(s.ancestors.size(), e.ancestors);
+        EXPECT_EQ(s.ancestors.size(), c.sol.elements[leaf].level);
+        own += s.own.size();
+        inherited += s.ancestor_links();
+        ++leaves;
+    }
+    EXPECT_GT(leaves, 100u);
+    EXPECT_GT(inherited, own / 4) << "the ancestors deliver almost nothing?";
+}
+
 // ---------------------------------------------------------- screenshots ---
 
 TEST(ViewerScreenshot, SyntheticCornellBox) {
@@ -852,6 +1009,52 @@ TEST(ViewerScreenshot, OracleDetailsOfAPickedLink) {
         << tinted << " of " << changed << " changed pixels";
 }
 
+// The leaf whose ancestors send it the most links: they are drawn by
+// default, `l` hides them, and a links file without `element_parent` (an
+// older one) still loads and shows the own links only.
+TEST(ViewerScreenshot, PickedLeafShowsItsAncestorsLinks) {
+    LCTS_REQUIRE_XVFB();
+    const SolvedCornell& c = solved_cornell();
+    const LinkIndex index = index_of_file(c.links);
+    std::uint32_t leaf = 0;
+    std::size_t most = 0;
+    for (const std::uint32_t e : c.sol.leaves())
+        if (const std::size_t n = index.select(e).ancestor_links(); n > most) {
+            most = n;
+            leaf = e;
+        }
+    ASSERT_GT(most, 5u);
+    const fs::path old = temp_dir() / "hierarchy-old.links.vtp";
+    {
+        auto data = read_polydata(c.links);
+        data->GetFieldData()->RemoveArray("element_parent");
+        vtkNew<vtkXMLPolyDataWriter> writer;
+        writer->SetFileName(old.string().c_str());
+        writer->SetInputData(data);
+        ASSERT_EQ(writer->Write(), 1);
+    }
+    auto shot = [&](const std::string& name, const fs::path& links,
+                    const std::string& extra) {
+        const fs::path png = temp_dir() / ("hierarchy-" + name + ".png");
+        const RunResult r = run_viewer_x(
+            quote(c.vtp.string()) + " --links " + quote(links.string()) +
+            " --camera scene --size 200x200 --screenshot " + quote(png.string()) +
+            " --select " + std::to_string(leaf) + " " + extra);
+        EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+        return read_png(png);
+    };
+    const Image all = shot("all", c.links, "");
+    const Image own = shot("own", c.links, "--keys l");
+    const Image again = shot("again", c.links, "--keys ll");
+    const Image old_own = shot("old", old, "");
+    const Image old_toggled = shot("old-l", old, "--keys l");
+    ASSERT_EQ(all.w, 200);
+    EXPECT_GT(mean_abs_diff(all, own), 0.2) << "the ancestors' links are not drawn";
+    EXPECT_LT(mean_abs_diff(all, again), 0.5) << "'l' twice is not the default";
+    EXPECT_LT(mean_abs_diff(own, old_own), 0.5) << "an old links file draws more";
+    EXPECT_LT(mean_abs_diff(own, old_toggled), 0.5);
+}
+
 // ------------------------------------------------------------ bad input ---
 
 /// Exit status 2, one line on stderr naming the file, no VTK trace.
@@ -941,6 +1144,54 @@ TEST(ViewerBadInput, BadLinksFile) {
                                         quote((d / "never.png").string()));
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+}
+
+// Field data `element_parent` that is not the hierarchy of these elements:
+// one clear line, status 2, before any window.
+TEST(ViewerBadInput, BadElementParent) {
+    LCTS_REQUIRE_VIEWER();
+    const fs::path d = temp_dir(), vtp = d / "parents.vtp";
+    const Mesh m = synthetic_cornell_box();
+    write_mesh(vtp, m, Format::vtp);
+    const std::size_t n = m.cells.size();
+    auto parents = [](std::vector<std::string> v, const char* type = "Int32") {
+        std::string a = std::string("<DataArray type=\"") + type +
+                        "\" Name=\"element_parent\" NumberOfTuples=\"" +
+                        std::to_string(v.size()) + "\" format=\"ascii\">";
+        for (const std::string& p : v) a += p + " ";
+        return a + "</DataArray>\n";
+    };
+    const std::vector<std::string> roots(n, "-1");
+    auto with = [&](std::vector<std::pair<std::size_t, std::string>> changes) {
+        std::vector<std::string> v = roots;
+        for (const auto& [e, p] : changes) v[e] = p;
+        return v;
+    };
+    const std::vector<std::pair<std::string, std::string>> bad = {
+        {"short-for-links", parents({"-1", "-1", "-1"})},
+        {"short-for-solution", parents({"-1", "-1", "-1", "-1", "-1"})},
+        {"out-of-range", parents(with({{7, std::to_string(n + 5)}}))},
+        {"below-minus-one", parents(with({{2, "-3"}}))},
+        {"cycle", parents(with({{1, "2"}, {2, "3"}, {3, "1"}}))},
+        {"not-an-id", parents(with({{3, "0.5"}}), "Float32")},
+    };
+    for (const auto& [name, field] : bad) {
+        SCOPED_TRACE(name);
+        const fs::path f = d / ("parents-" + name + ".links.vtp");
+        write_links(f, m, "", field);
+        expect_clean_failure(
+            run_viewer_no_x(quote(vtp.string()) + " --links " + quote(f.string()) +
+                            " --screenshot " + quote((d / "never.png").string())),
+            f);
+    }
+    // A good one (the floor elements children of the light, say) gets past
+    // reading, to the missing display
+    const fs::path good = d / "parents-good.links.vtp";
+    write_links(good, m, "", parents(with({{1, "0"}, {2, "0"}, {3, "1"}, {4, "3"}})));
+    EXPECT_EQ(run_viewer_no_x(quote(vtp.string()) + " --links " + quote(good.string()) +
+                              " --screenshot " + quote((d / "never.png").string()))
+                  .status,
+              1);
 }
 
 }  // namespace

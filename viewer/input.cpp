@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <mutex>
 #include <sstream>
 #include <system_error>
@@ -25,6 +26,8 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
+
+#include "link_selection.h"
 
 namespace lcts::view {
 namespace {
@@ -200,6 +203,42 @@ vtkDataArray* cell_array(const std::filesystem::path& file, vtkPolyData* data,
     return a;
 }
 
+/// Throws when field data `element_parent`, if present, is not a forest of
+/// integer element ids that covers every element a link names.
+void check_hierarchy(const std::filesystem::path& file, vtkPolyData* data) {
+    vtkDataArray* a = data->GetFieldData()->GetArray("element_parent");
+    if (a == nullptr) return;
+    const std::string name = "field-data array 'element_parent'";
+    if (a->GetNumberOfComponents() != 1 || a->GetNumberOfTuples() == 0)
+        throw ViewerInputError(file, name +
+                                         " must have 1 component and one tuple per "
+                                         "element");
+    for (vtkIdType e = 0; e < a->GetNumberOfTuples(); ++e) {
+        const double p = a->GetComponent(e, 0);
+        if (p != std::floor(p))
+            throw ViewerInputError(file, name + ": element " + std::to_string(e) +
+                                             " has parent " + std::to_string(p) +
+                                             ", not an element id");
+    }
+    if (const std::string problem = hierarchy_problem(element_parents(data));
+        !problem.empty())
+        throw ViewerInputError(file, name + ": " + problem);
+    const auto n = static_cast<double>(a->GetNumberOfTuples());
+    for (const char* end : {"source_element", "receiver_element"}) {
+        vtkDataArray* ids = data->GetCellData()->GetArray(end);
+        for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
+            const double id = ids->GetComponent(l, 0);
+            if (!(id >= 0 && id < n))
+                throw ViewerInputError(
+                    file, "link " + std::to_string(l) + ": " + end + " " +
+                              std::to_string(static_cast<long long>(id)) +
+                              " is not below the " +
+                              std::to_string(a->GetNumberOfTuples()) + " entries of " +
+                              name);
+        }
+    }
+}
+
 }  // namespace
 
 void capture_vtk_messages() {
@@ -237,11 +276,39 @@ vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
     return data;
 }
 
+std::vector<long long> element_parents(vtkPolyData* links) {
+    vtkDataArray* a = links->GetFieldData()->GetArray("element_parent");
+    std::vector<long long> parent;
+    if (a == nullptr) return parent;
+    parent.reserve(static_cast<std::size_t>(a->GetNumberOfTuples()));
+    for (vtkIdType e = 0; e < a->GetNumberOfTuples(); ++e)
+        parent.push_back(static_cast<long long>(a->GetComponent(e, 0)));
+    return parent;
+}
+
+void check_links_match(const std::filesystem::path& links_file, vtkPolyData* links,
+                       vtkPolyData* solution) {
+    vtkDataArray* parent = links->GetFieldData()->GetArray("element_parent");
+    if (parent == nullptr) return;
+    vtkDataArray* ids = solution->GetCellData()->GetArray("element_id");
+    for (vtkIdType c = 0; c < solution->GetNumberOfCells(); ++c) {
+        const double id = ids ? ids->GetComponent(c, 0) : static_cast<double>(c);
+        if (!(id >= 0 && id < static_cast<double>(parent->GetNumberOfTuples())))
+            throw ViewerInputError(links_file,
+                                   "field-data array 'element_parent' has " +
+                                       std::to_string(parent->GetNumberOfTuples()) +
+                                       " entries but the solution has element " +
+                                       std::to_string(static_cast<long long>(id)) +
+                                       " (links of another solution?)");
+    }
+}
+
 vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file) {
     vtkSmartPointer<vtkPolyData> data = read_any(file, true);
     for (const char* name : {"form_factor", "source_element", "receiver_element"})
         cell_array(file, data, name, 1, true);
     cell_array(file, data, "visibility", 1, false);
+    check_hierarchy(file, data);
     vtkDataArray* first = cell_array(file, data, "oracle_first", 1, false);
     vtkDataArray* count = cell_array(file, data, "oracle_count", 1, false);
     if ((first == nullptr) != (count == nullptr))

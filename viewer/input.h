@@ -43,6 +43,18 @@ vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file);
 /// `hlcts_cells` (6 components) or `shaft_candidates` (1 component), with
 /// optional `hlcts_kind` / `shaft_boundary` alongside. Throws
 /// ViewerInputError when that is not what the file holds.
+/// Optional field data `element_parent` (1 component, the parent element
+/// id of every element id, −1 for a root) must be a forest of integer ids
+/// (hierarchy_problem()) that every link's two elements lie in.
 vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file);
+
+/// The hierarchy of a links file that passed read_links(): `element_parent`
+/// as ids, or empty when the file has none.
+std::vector<long long> element_parents(vtkPolyData* links);
+
+/// Throws ViewerInputError (naming `links_file`) when the links file has a
+/// hierarchy that does not hold every element of `solution`.
+void check_links_match(const std::filesystem::path& links_file, vtkPolyData* links,
+                       vtkPolyData* solution);
 
 }  // namespace lcts::view

@@ -110,7 +110,10 @@ int run(const Options& opt) {
     lcts::view::capture_vtk_messages();
     vtkSmartPointer<vtkPolyData> solution = lcts::view::read_solution(opt.solution);
     vtkSmartPointer<vtkPolyData> links;
-    if (opt.links) links = lcts::view::read_links(*opt.links);
+    if (opt.links) {
+        links = lcts::view::read_links(*opt.links);
+        lcts::view::check_links_match(*opt.links, links, solution);
+    }
 
     // No --camera: the file's camera, else the Cornell box camera for data
     // that looks like it, else a fit; --camera scene: the file's camera, else

@@ -26,6 +26,7 @@
 #include <vtkVariant.h>
 
 #include "convex_hull.h"
+#include "input.h"
 
 namespace lcts::view {
 namespace {
@@ -34,7 +35,8 @@ constexpr const char* k_help =
     "+/-  exposure      [ ]  gamma      a  auto exposure\n"
     "c  colour: radiosity / level / luminance      g  Gouraud / flat\n"
     "e  element edges      click or p  pick element, then one of its links\n"
-    "Esc  clear selection      r  reset camera      h  this help      q  quit";
+    "l  links: own / own + ancestors'      Esc  clear selection\n"
+    "r  reset camera      h  this help      q  quit";
 
 const char* mode_name(ColourMode m) {
     switch (m) {
@@ -132,12 +134,12 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     if (m_links) {
         vtkDataArray* src = m_links->GetCellData()->GetArray("source_element");
         vtkDataArray* rcv = m_links->GetCellData()->GetArray("receiver_element");
+        std::vector<long long> sources, receivers;
         for (vtkIdType l = 0; l < m_links->GetNumberOfCells(); ++l) {
-            const auto s = static_cast<long long>(src->GetComponent(l, 0));
-            const auto r = static_cast<long long>(rcv->GetComponent(l, 0));
-            m_links_of_element[r].push_back(l);
-            if (s != r) m_links_of_element[s].push_back(l);
+            sources.push_back(static_cast<long long>(src->GetComponent(l, 0)));
+            receivers.push_back(static_cast<long long>(rcv->GetComponent(l, 0)));
         }
+        m_link_index = LinkIndex(sources, receivers, element_parents(m_links));
     }
 
     // Surface: geometry shared with the solution, colour arrays our own
@@ -179,9 +181,20 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_links_mapper->UseLookupTableScalarRangeOn();
     m_links_actor = vtkSmartPointer<vtkActor>::New();
     m_links_actor->SetMapper(m_links_mapper);
-    m_links_actor->GetProperty()->SetLineWidth(2.0);
+    m_links_actor->GetProperty()->SetLineWidth(3.0);
     m_links_actor->GetProperty()->LightingOff();
     m_links_actor->VisibilityOff();
+    // The ancestors' links: same colours, thin lines to the ancestor's centre
+    m_ancestor_links_actor = vtkSmartPointer<vtkActor>::New();
+    auto ancestor_mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    ancestor_mapper->SetScalarModeToUseCellData();
+    ancestor_mapper->SetColorModeToMapScalars();
+    ancestor_mapper->SetLookupTable(m_links_lut);
+    ancestor_mapper->UseLookupTableScalarRangeOn();
+    m_ancestor_links_actor->SetMapper(ancestor_mapper);
+    m_ancestor_links_actor->GetProperty()->SetLineWidth(1.0);
+    m_ancestor_links_actor->GetProperty()->LightingOff();
+    m_ancestor_links_actor->VisibilityOff();
     m_links_bar = make_bar(m_links_lut, "F x V");
     m_links_bar->SetOrientationToHorizontal();
     m_links_bar->SetNumberOfLabels(3);
@@ -236,8 +249,9 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_renderer = vtkSmartPointer<vtkRenderer>::New();
     m_renderer->SetBackground(0.08, 0.08, 0.1);
     for (vtkProp* p : std::initializer_list<vtkProp*>{
-             m_surface, m_candidates, m_links_actor, m_highlight, m_cut_cells, m_shaft,
-             m_surface_bar, m_links_bar, m_text[0], m_text[1], m_text[2]})
+             m_surface, m_candidates, m_links_actor, m_ancestor_links_actor, m_highlight,
+             m_cut_cells, m_shaft, m_surface_bar, m_links_bar, m_text[0], m_text[1],
+             m_text[2]})
         m_renderer->AddViewProp(p);
 
     m_picker = vtkSmartPointer<vtkCellPicker>::New();
@@ -245,6 +259,7 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_picker->PickFromListOn();
     m_picker->AddPickList(m_surface);
     m_picker->AddPickList(m_links_actor);
+    m_picker->AddPickList(m_ancestor_links_actor);
 
     if (m_options.colour == ColourMode::level &&
         !m_solution->GetCellData()->GetArray("level")) {
@@ -333,14 +348,19 @@ void SolutionView::update_colours() {
 void SolutionView::update_status() {
     const bool per_point =
         m_options.gouraud && m_solution->GetPointData()->GetArray("radiosity") != nullptr;
+    // Which links a picked element shows
+    const char* shown = !m_links                        ? ""
+                        : !m_link_index.has_hierarchy() ? " (picks: own, no hierarchy)"
+                        : m_with_ancestors              ? " (picks: own + ancestors')"
+                                                        : " (picks: own only)";
     char line[512];
     std::snprintf(line, sizeof line,
-                  "%s\n%lld elements, %lld links\ncolour: %s (%s)\nexposure %.3g   gamma "
-                  "%.2f   edges %s",
+                  "%s\n%lld elements, %lld links%s\ncolour: %s (%s)\nexposure %.3g   "
+                  "gamma %.2f   edges %s",
                   m_options.title.c_str(),
                   static_cast<long long>(m_solution->GetNumberOfCells()),
                   static_cast<long long>(m_links ? m_links->GetNumberOfCells() : 0),
-                  mode_name(m_options.colour), per_point ? "Gouraud" : "flat",
+                  shown, mode_name(m_options.colour), per_point ? "Gouraud" : "flat",
                   m_tone.exposure, m_tone.gamma, m_options.edges ? "on" : "off");
     std::string text = line;
     if (!m_message.empty()) text += "\n" + m_message;
@@ -411,36 +431,54 @@ void SolutionView::set_highlight(const std::vector<std::vector<Point3>>& polygon
     m_highlight->SetVisibility(!polygons.empty() || link >= 0);
 }
 
-void SolutionView::show_links_of(long long element_id) {
-    m_shown_links.clear();
+vtkSmartPointer<vtkPolyData> SolutionView::link_lines(
+    const std::vector<vtkIdType>& links) const {
+    // Each link's line as the links file has it: source centre → receiver
+    // centre, with its F × V for the colour map
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> lines;
     vtkNew<vtkFloatArray> fv;
     fv->SetName("ff_vis");
-    if (m_links) {
-        auto it = m_links_of_element.find(element_id);
-        if (it != m_links_of_element.end()) m_shown_links = it->second;
-        vtkDataArray* ff = m_links->GetCellData()->GetArray("form_factor");
-        vtkDataArray* vis = m_links->GetCellData()->GetArray("visibility");
-        vtkNew<vtkIdList> ids;
-        for (const vtkIdType l : m_shown_links) {
-            m_links->GetCellPoints(l, ids);
-            const vtkIdType a = points->InsertNextPoint(m_links->GetPoint(ids->GetId(0)));
-            const vtkIdType b = points->InsertNextPoint(
-                m_links->GetPoint(ids->GetId(ids->GetNumberOfIds() - 1)));
-            const vtkIdType seg[2] = {a, b};
-            lines->InsertNextCell(2, seg);
-            fv->InsertNextValue(static_cast<float>(
-                ff->GetComponent(l, 0) * (vis ? vis->GetComponent(l, 0) : 1.0)));
-        }
+    vtkDataArray* ff = m_links->GetCellData()->GetArray("form_factor");
+    vtkDataArray* vis = m_links->GetCellData()->GetArray("visibility");
+    vtkNew<vtkIdList> ids;
+    for (const vtkIdType l : links) {
+        m_links->GetCellPoints(l, ids);
+        const vtkIdType a = points->InsertNextPoint(m_links->GetPoint(ids->GetId(0)));
+        const vtkIdType b = points->InsertNextPoint(
+            m_links->GetPoint(ids->GetId(ids->GetNumberOfIds() - 1)));
+        const vtkIdType seg[2] = {a, b};
+        lines->InsertNextCell(2, seg);
+        fv->InsertNextValue(static_cast<float>(ff->GetComponent(l, 0) *
+                                               (vis ? vis->GetComponent(l, 0) : 1.0)));
     }
-    vtkNew<vtkPolyData> shown;
-    shown->SetPoints(points);
-    shown->SetLines(lines);
-    shown->GetCellData()->SetScalars(fv);
-    m_links_mapper->SetInputData(shown);
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->SetPoints(points);
+    out->SetLines(lines);
+    out->GetCellData()->SetScalars(fv);
+    return out;
+}
+
+void SolutionView::show_links_of(long long element_id) {
+    m_shown_links.clear();
+    m_shown_ancestor_links.clear();
+    m_links_summary.clear();
+    if (m_links) {
+        const LinkSelection s = m_link_index.select(element_id);
+        m_shown_links.assign(s.own.begin(), s.own.end());
+        if (m_with_ancestors)
+            for (const auto& level : s.ancestors)
+                m_shown_ancestor_links.insert(m_shown_ancestor_links.end(), level.begin(),
+                                              level.end());
+        m_links_summary = describe(s, m_with_ancestors);
+        m_links_mapper->SetInputData(link_lines(m_shown_links));
+        vtkPolyDataMapper::SafeDownCast(m_ancestor_links_actor->GetMapper())
+            ->SetInputData(link_lines(m_shown_ancestor_links));
+    }
+    const bool any = !m_shown_links.empty() || !m_shown_ancestor_links.empty();
     m_links_actor->SetVisibility(!m_shown_links.empty());
-    m_links_bar->SetVisibility(!m_shown_links.empty());
+    m_ancestor_links_actor->SetVisibility(!m_shown_ancestor_links.empty());
+    m_links_bar->SetVisibility(any);
 }
 
 bool SolutionView::select_element(long long element_id) {
@@ -474,10 +512,8 @@ bool SolutionView::select_element(long long element_id) {
             n += std::snprintf(line + n, sizeof line - n, "\nE = (%.4g, %.4g, %.4g)",
                                em[0], em[1], em[2]);
     }
-    if (m_links)
-        std::snprintf(line + n, sizeof line - n, "\n%zu links (pick one for its shaft)",
-                      m_shown_links.size());
     m_info = line;
+    if (m_links) m_info += "\n" + m_links_summary + "\npick a link for its shaft";
     update_status();
     return true;
 }
@@ -489,8 +525,11 @@ bool SolutionView::select_link(long long link) {
         static_cast<long long>(cd->GetArray("source_element")->GetComponent(link, 0));
     const auto rcv =
         static_cast<long long>(cd->GetArray("receiver_element")->GetComponent(link, 0));
-    if (!m_selected_element ||
-        (*m_selected_element != src && *m_selected_element != rcv)) {
+    // A link not among the shown ones shows its receiver's links instead
+    auto shown = [&](const std::vector<vtkIdType>& v) {
+        return std::find(v.begin(), v.end(), link) != v.end();
+    };
+    if (!m_selected_element || !(shown(m_shown_links) || shown(m_shown_ancestor_links))) {
         m_selected_element = rcv;
         show_links_of(rcv);
     }
@@ -558,11 +597,23 @@ bool SolutionView::select_link(long long link) {
     return true;
 }
 
+void SolutionView::toggle_ancestor_links() {
+    m_with_ancestors = !m_with_ancestors;
+    if (m_links && !m_link_index.has_hierarchy())
+        m_message = "no element_parent in the links file: own links only";
+    if (m_selected_element && !m_selected_link && select_element(*m_selected_element))
+        return;
+    if (m_selected_element) show_links_of(*m_selected_element);
+    update_status();
+}
+
 void SolutionView::clear_selection() {
     m_selected_element.reset();
     m_selected_link.reset();
     m_shown_links.clear();
+    m_shown_ancestor_links.clear();
     m_links_actor->VisibilityOff();
+    m_ancestor_links_actor->VisibilityOff();
     m_links_bar->VisibilityOff();
     m_highlight->VisibilityOff();
     m_shaft->VisibilityOff();
@@ -681,6 +732,9 @@ void SolutionView::pick(int x, int y) {
     if (m_picker->GetActor() == m_links_actor.GetPointer()) {
         if (cell < static_cast<vtkIdType>(m_shown_links.size()))
             select_link(m_shown_links[cell]);
+    } else if (m_picker->GetActor() == m_ancestor_links_actor.GetPointer()) {
+        if (cell < static_cast<vtkIdType>(m_shown_ancestor_links.size()))
+            select_link(m_shown_ancestor_links[cell]);
     } else {
         select_element(element_of_cell(cell));
     }
@@ -732,6 +786,9 @@ bool SolutionView::handle_key(char key, const std::string& sym) {
             break;
         case 'h':
             for (auto& t : m_text) t->SetVisibility(!t->GetVisibility());
+            return true;
+        case 'l':
+            toggle_ancestor_links();
             return true;
         case 'r':
             reset_camera();

@@ -23,6 +23,7 @@
 
 #include "camera.h"
 #include "convex_hull.h"
+#include "link_selection.h"
 #include "tone_map.h"
 
 namespace lcts::view {
@@ -60,7 +61,9 @@ class SolutionView {
     void reset_camera();
 
     /// Selects the element with this `element_id` (the cell index when the
-    /// file has no element_id array) and shows its links. False when unknown.
+    /// file has no element_id array) and shows its links: its own and, unless
+    /// toggled off (key 'l') or the links file has no hierarchy, the links its
+    /// ancestors receive, drawn thinner. False when unknown.
     bool select_element(long long element_id);
     /// Selects link cell `link` of the links file, shows its two elements, its
     /// shaft and, when the links file has them, its HLCTS cells (wireframe
@@ -81,6 +84,8 @@ class SolutionView {
     void update_colours();
     void update_status();
     void show_links_of(long long element_id);
+    void toggle_ancestor_links();
+    vtkSmartPointer<vtkPolyData> link_lines(const std::vector<vtkIdType>& links) const;
     void set_highlight(const std::vector<std::vector<Point3>>& polygons, vtkIdType link);
     // Draws the oracle's details of `link`; returns the status line about them.
     std::string show_oracle_detail(vtkIdType link);
@@ -97,15 +102,19 @@ class SolutionView {
     std::optional<CameraSpec> m_home;
 
     std::unordered_map<long long, vtkIdType> m_cell_of_element;
-    std::unordered_map<long long, std::vector<vtkIdType>> m_links_of_element;
+    LinkIndex m_link_index;
     std::unordered_map<long long, std::vector<vtkIdType>> m_cells_of_primitive;
-    std::vector<vtkIdType> m_shown_links;  // shown link cell → links file cell
+    bool m_with_ancestors = true;                   // also show the ancestors' links
+    std::vector<vtkIdType> m_shown_links;           // shown link cell → links file cell
+    std::vector<vtkIdType> m_shown_ancestor_links;  // the same for the ancestors'
+    std::string m_links_summary;                    // describe() of the shown links
     std::optional<long long> m_selected_element;
     std::optional<long long> m_selected_link;
 
     vtkSmartPointer<vtkRenderer> m_renderer;
     vtkSmartPointer<vtkPolyDataMapper> m_surface_mapper, m_links_mapper;
-    vtkSmartPointer<vtkActor> m_surface, m_links_actor, m_highlight, m_shaft;
+    vtkSmartPointer<vtkActor> m_surface, m_links_actor, m_ancestor_links_actor;
+    vtkSmartPointer<vtkActor> m_highlight, m_shaft;
     vtkSmartPointer<vtkActor> m_cut_cells, m_candidates;  // oracle details
     vtkSmartPointer<vtkLookupTable> m_surface_lut, m_links_lut;
     vtkSmartPointer<vtkScalarBarActor> m_surface_bar, m_links_bar;
