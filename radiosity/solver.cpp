@@ -261,7 +261,7 @@ void Solver::initial_links() {
             if (s == r || !faces(m_sol.patches[r], m_sol.patches[s])) continue;
             Link l = evaluate(static_cast<std::uint32_t>(r),
                               static_cast<std::uint32_t>(s), nullptr);
-            if (l.transport() > 0.0f) out.push_back(std::move(l));
+            if (l.form_factor > 0.0f) out.push_back(std::move(l));
         }
     });
 }
@@ -279,10 +279,10 @@ bool Solver::refine_round() {
         for (Link& l : m_sol.links[r]) {
             l.decision = kKeep;
             const Element& es = el[l.source];
-            const float v = l.visibility;
-            const double f =
-                (v > 0.0f && v < 1.0f) ? l.form_factor_max : l.form_factor_max * v;
-            const double err = static_cast<double>(es.radiosity.maxCoeff()) * f * er.area;
+            // Visibility does not lower the estimate: a link whose samples
+            // are all blocked may still carry light between its samples.
+            const double err = static_cast<double>(es.radiosity.maxCoeff()) *
+                               l.form_factor_max * er.area;
             if (err <= threshold) continue;
             const bool recv = er.area >= es.area;
             const Element& big = recv ? er : es;
@@ -317,13 +317,13 @@ bool Solver::refine_round() {
                 const auto c0 = static_cast<std::uint32_t>(el[l.source].first_child);
                 for (std::uint32_t c = c0; c < c0 + 4; ++c) {
                     Link k = evaluate(rid, c, parent);
-                    if (k.transport() > 0.0f) own[r].push_back(std::move(k));
+                    if (k.form_factor > 0.0f) own[r].push_back(std::move(k));
                 }
             } else {
                 const auto c0 = static_cast<std::uint32_t>(el[r].first_child);
                 for (std::uint32_t c = c0; c < c0 + 4; ++c) {
                     Link k = evaluate(c, l.source, parent);
-                    if (k.transport() > 0.0f) from_parent[c].push_back(std::move(k));
+                    if (k.form_factor > 0.0f) from_parent[c].push_back(std::move(k));
                 }
             }
         }
@@ -464,9 +464,13 @@ Solution Solver::run() {
             }
             bar.done();
         }
-        // Refinement is over: the oracle states are no longer needed.
-        for (auto& list : m_sol.links)
+        // Refinement is over: the oracle states are no longer needed, nor
+        // are the links that carry nothing (kept so far to be refined).
+        parallel_each(m_sol.links.size(), [&](std::size_t r) {
+            std::vector<Link>& list = m_sol.links[r];
+            std::erase_if(list, [](const Link& l) { return !(l.transport() > 0.0f); });
             for (Link& l : list) l.state.reset();
+        });
 
         // Iterate to the tolerance.
         t0 = Clock::now();

@@ -25,9 +25,10 @@ namespace radiosity {
 struct SolverParams {
     lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Kd;
     /// BF refinement threshold: a link is refined while
-    /// max_rgb(B_source) · F_max · V · A_receiver > eps · (total emitted power),
-    /// F_max the largest point form factor over the receiver samples (the
-    /// unoccluded one, V = 1, when the link is partly visible).
+    /// max_rgb(B_source) · F_max · A_receiver > eps · (total emitted power),
+    /// F_max the largest unoccluded point form factor over the receiver
+    /// samples. Visibility does not lower the estimate: a link whose samples
+    /// are all blocked may still carry light between them.
     double eps = 1e-4;
     int rays = 16;      ///< visibility segments per link
     int ff_points = 4;  ///< receiver points per form-factor estimate (k×k grid)

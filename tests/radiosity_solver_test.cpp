@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 
 #include "lcts/scene/load.h"
 #include "radiosity/output.h"
@@ -124,6 +125,58 @@ TEST(RadiositySolver, EnergyBalanceInAnOpenScene) {
     EXPECT_NEAR(st.emitted, st.absorbed + st.escaped, 1e-3 * st.emitted)
         << "emitted " << st.emitted << " absorbed " << st.absorbed << " escaped "
         << st.escaped;
+}
+
+// A small light seen by the floor only through a small hole in a black screen:
+// the floor-to-light link's samples all miss the hole, yet the floor must get
+// the light that passes (a link is not judged dark by its samples alone). The
+// expected power is integrated directly: a segment from floor point f (y = 0)
+// to light point l (y = 1) passes iff its midpoint lies in the hole.
+TEST(RadiositySolver, LightThroughASmallHoleIsNotLost) {
+    SceneBuilder sb;
+    const auto black = sb.material(Vec3::Zero(), Vec3::Zero());
+    const auto lamp = sb.material(Vec3::Zero(), Vec3::Ones());
+    const std::uint32_t floor =
+        sb.quad({0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}, black);  // faces +y
+    const float l0 = 0.45f, l1 = 0.55f, h0 = 0.48f, h1 = 0.52f;
+    sb.quad({l0, 1, l0}, {l1, 1, l0}, {l1, 1, l1}, {l0, 1, l1}, lamp);  // faces −y
+    // The screen at y = 0.5: four black quads around the hole [h0, h1]².
+    auto screen = [&](float x0, float x1, float z0, float z1) {
+        sb.quad({x0, 0.5f, z0}, {x0, 0.5f, z1}, {x1, 0.5f, z1}, {x1, 0.5f, z0}, black);
+    };
+    screen(-0.5f, h0, -0.5f, 1.5f);
+    screen(h1, 1.5f, -0.5f, 1.5f);
+    screen(h0, h1, -0.5f, h0);
+    screen(h0, h1, h1, 1.5f);
+    SolverParams p;
+    p.tolerance = 1e-6;
+    const Solution sol = solve(sb.scene, p);
+    double received = 0.0;
+    for (std::uint32_t id : sol.leaves())
+        if (sol.elements[id].patch == floor)
+            received += sol.elements[id].area * sol.elements[id].irradiance[0];
+
+    // Only floor points in [0.4, 0.6]² can see the light through the hole.
+    constexpr int kFloor = 200, kLight = 10;
+    double expected = 0.0;
+    for (int i = 0; i < kFloor; ++i)
+        for (int j = 0; j < kFloor; ++j) {
+            const double fx = 0.4 + 0.2 * (i + 0.5) / kFloor;
+            const double fz = 0.4 + 0.2 * (j + 0.5) / kFloor;
+            for (int a = 0; a < kLight; ++a)
+                for (int b = 0; b < kLight; ++b) {
+                    const double lx = l0 + (l1 - l0) * (a + 0.5) / kLight;
+                    const double lz = l0 + (l1 - l0) * (b + 0.5) / kLight;
+                    const double mx = 0.5 * (fx + lx), mz = 0.5 * (fz + lz);
+                    if (mx < h0 || mx > h1 || mz < h0 || mz > h1) continue;
+                    const double r2 = (fx - lx) * (fx - lx) + 1.0 + (fz - lz) * (fz - lz);
+                    expected += 1.0 / (std::numbers::pi * r2 * r2);  // cos·cos/(π r²)
+                }
+        }
+    expected *= (0.2 / kFloor) * (0.2 / kFloor) * ((l1 - l0) / kLight) * ((l1 - l0) / kLight);
+    ASSERT_GT(expected, 0.0);
+    EXPECT_NEAR(received, expected, 0.1 * expected)
+        << sol.stats.leaves << " leaves, " << sol.stats.links << " links";
 }
 
 lcts::Scene cornell() {
