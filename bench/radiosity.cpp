@@ -1,12 +1,16 @@
-// The Cornell box at three BF thresholds, kd and embree visibility, 1 and 2
+// The Cornell box at four BF thresholds, kd and embree visibility, 1 and 2
 // threads: elements, links, rays, seconds per phase and peak memory, written
 // as a Markdown table. Every configuration runs in a fresh process (the
 // binary calls itself with --one) so peak memory is per run.
 //
 //   bench_radiosity [--out docs/results/radiosity.md] [--scene scenes/cornell-box.obj]
+//
+// The tables are regenerated; a hand-written section of the existing file from
+// the line "## Discussion" on is kept.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,13 +66,13 @@ int main(int argc, char** argv) {
         else if (a == "--scene" && i + 1 < argc)
             scene = argv[++i];
     }
-    const double eps_list[] = {3e-4, 1e-4, 3e-5};
+    const double eps_list[] = {3e-4, 1e-4, 3e-5, 1e-5};
     std::ostringstream md;
     md << "# Radiosity: Cornell box benchmark\n\n"
        << "`bench_radiosity` on `" << scene
        << "`: hierarchical radiosity with default settings (16 visibility "
           "segments per link, minimum element area 1e-4 of the total, tolerance "
-          "1e-4) at three BF thresholds eps. Seconds are wall-clock; `refine` "
+          "1e-4) at four BF thresholds eps. Seconds are wall-clock; `refine` "
           "includes the visibility queries, `visibility` is the oracle time summed "
           "over threads divided by the thread count; peak memory is the process's "
           "VmHWM (one process per row).\n\n"
@@ -112,7 +116,15 @@ int main(int argc, char** argv) {
             }
         }
     }
-    std::ofstream(out) << md.str();
+    std::string discussion;
+    {
+        std::ifstream previous(out);
+        const std::string text((std::istreambuf_iterator<char>(previous)),
+                               std::istreambuf_iterator<char>());
+        const std::size_t at = text.find("\n## Discussion");
+        if (at != std::string::npos) discussion = text.substr(at);
+    }
+    std::ofstream(out) << md.str() << discussion;
     std::printf("wrote %s\n", out.c_str());
     return 0;
 }
