@@ -244,9 +244,10 @@ int main(int argc, char** argv) {
         }
     }
     md << "\nWhat bounds HLCTS here: a link's cut is built from its boundary segments "
-          "(every vertex pair, traced over the whole segment, most of them new for a "
-          "refined "
-          "link) and saves each sample only the steps from the root down to the cut. The "
+          "(every vertex pair, traced over the whole segment; a refined link keeps the "
+          "segments it shares with its parent, and siblings trace their common new "
+          "segments once) and saves each sample only the steps from the root down to the "
+          "cut. The "
           "cut "
           "descends only where every boundary segment's entry and exit coordinates are "
           "provably on one side of a split (the paper's convexity argument fails in "
