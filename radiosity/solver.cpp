@@ -87,9 +87,10 @@ class Solver {
     const lcts::KdTree* m_tree;
     std::unique_ptr<lcts::VisibilityOracle> m_oracle;
     Solution m_sol;
-    double m_power = 0.0;     // Σ max_rgb(E)·A
-    double m_min_area = 0.0;  // absolute
-    double m_floor = 0.0;     // radiosity floor for relative changes
+    double m_power = 0.0;         // Σ max_rgb(E)·A
+    double m_min_area = 0.0;      // absolute
+    double m_unseen_bound = 1.0;  // min(1, 3 / rays)
+    double m_floor = 0.0;         // radiosity floor for relative changes
     double m_plane_tol = 0.0;
     tbb::combinable<lcts::OracleCounters> m_counters;
     tbb::combinable<double> m_vis_seconds;
@@ -249,7 +250,9 @@ Link Solver::evaluate(std::uint32_t r, std::uint32_t s, const lcts::OracleState*
     m_vis_seconds.local() += seconds_since(t0);
     link.visibility = a.visibility;
     if (m_params.keep_link_details) link.detail = describe(a.state.get());
-    if (refinable) link.state = std::move(a.state);
+    // A link whose samples are all blocked is refined rarely (see
+    // refine_round); its children start afresh rather than it holding state.
+    if (refinable && link.visibility > 0.0f) link.state = std::move(a.state);
     return link;
 }
 
@@ -279,10 +282,13 @@ bool Solver::refine_round() {
         for (Link& l : m_sol.links[r]) {
             l.decision = kKeep;
             const Element& es = el[l.source];
-            // Visibility does not lower the estimate: a link whose samples
-            // are all blocked may still carry light between its samples.
+            // Visibility lowers the estimate only for links whose samples are
+            // all blocked, and only to the visible fraction such links may
+            // still have: with N blocked samples it is below 3/N at 95%
+            // confidence (rule of three).
+            const double seen = l.visibility > 0.0f ? 1.0 : m_unseen_bound;
             const double err = static_cast<double>(es.radiosity.maxCoeff()) *
-                               l.form_factor_max * er.area;
+                               l.form_factor_max * seen * er.area;
             if (err <= threshold) continue;
             const bool recv = er.area >= es.area;
             const Element& big = recv ? er : es;
@@ -424,6 +430,7 @@ Solution Solver::run() {
     }
     m_floor = std::max(1e-30, 1e-6 * m_floor);
     m_min_area = m_params.min_area * m_sol.total_area;
+    m_unseen_bound = std::min(1.0, 3.0 / std::max(1, m_params.rays));
     m_plane_tol = 1e-6 * static_cast<double>(box.extent().maxCoeff());
 
     tbb::task_arena arena(m_params.threads > 0 ? m_params.threads

@@ -25,10 +25,11 @@ namespace radiosity {
 struct SolverParams {
     lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Kd;
     /// BF refinement threshold: a link is refined while
-    /// max_rgb(B_source) · F_max · A_receiver > eps · (total emitted power),
+    /// max_rgb(B_source) · F_max · U · A_receiver > eps · (total emitted power),
     /// F_max the largest unoccluded point form factor over the receiver
-    /// samples. Visibility does not lower the estimate: a link whose samples
-    /// are all blocked may still carry light between them.
+    /// samples, U = 1 when some sample is visible and min(1, 3 / rays) when
+    /// all are blocked (such a link may still see its source between the
+    /// samples: below 3/N of it at 95% confidence).
     double eps = 1e-4;
     int rays = 16;      ///< visibility segments per link
     int ff_points = 4;  ///< receiver points per form-factor estimate (k×k grid)
