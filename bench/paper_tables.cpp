@@ -98,20 +98,6 @@ const std::map<std::string, std::vector<double>> kPaperT3Eta = {
     {"slcts-2d", {0.930, 0.883, 0.846, 0.809, 0.796}},
     {"hlcts-2d", {0.969, 0.90, 0.838, 0.784, 0.751}}};
 
-// Embree's single-ray entry point, one rtcIntersect1 call per primary ray.
-class SingleRayEmbreeTracer final : public BlockTracer {
-  public:
-    explicit SingleRayEmbreeTracer(const EmbreeScene& scene) : m_scene(scene) {}
-    void trace(const PixelBlock&, std::span<const Ray> rays, std::span<Hit> hits,
-               TraversalCounters&) const override {
-        m_scene.closest_hits(rays, hits, EmbreePath::Single, /*coherent=*/false);
-    }
-    bool has_counters() const override { return false; }
-
-  private:
-    const EmbreeScene& m_scene;
-};
-
 struct Run {
     double tspr = 0, isect = 0, seconds = 0, gamma = 0;
     double build_seconds = 0;  ///< LCTS construction (part of `seconds`)
@@ -128,7 +114,7 @@ Run run_method(const Scene& scene, const KdTree& tree, const EmbreeScene* embree
     std::unique_ptr<BlockTracer> tracer;
     LctsTracer* lt = nullptr;
     if (m == "embree-1") {
-        tracer = std::make_unique<SingleRayEmbreeTracer>(*embree);
+        tracer = make_embree_tracer(*embree, EmbreePath::Single);
     } else if (m == "hierarchical" || m == "rope" || m == "embree") {
         RenderAccel acc;
         acc.kd = &tree;
@@ -241,8 +227,8 @@ int main(int argc, char** argv) {
                 const char* m = kMethods[mi];
                 runs_high[m].push_back(
                     run_method(scene, tree, nullptr, m, res_high, nullptr, nullptr));
-                std::fprintf(stderr, "%s %s %s at %d² %.3fs\n", pname.c_str(),
-                             kScenes[s], m, res_high, runs_high[m].back().seconds);
+                std::fprintf(stderr, "%s %s %s at %d² %.3fs\n", pname.c_str(), kScenes[s],
+                             m, res_high, runs_high[m].back().seconds);
             }
         }
         md << "## kd-tree preset `" << pname << "`\n\n### Table 1: scenes\n\n"
@@ -297,7 +283,8 @@ int main(int argc, char** argv) {
                 row(
                     label.c_str(),
                     [&](int s) {
-                        return runs_high[m][s].seconds / runs_high["hierarchical"][s].seconds;
+                        return runs_high[m][s].seconds /
+                               runs_high["hierarchical"][s].seconds;
                     },
                     kPaper.at(m).eta4096);
             }

@@ -66,18 +66,20 @@ class BruteTracer final : public BlockTracer {
     const Geometry& m_geometry;
 };
 
-// Embree: the whole block as one coherent stream.
+// Embree through one entry point; a block's primary rays are coherent.
 class EmbreeTracer final : public BlockTracer {
   public:
-    explicit EmbreeTracer(const EmbreeScene& scene) : m_scene(scene) {}
+    EmbreeTracer(const EmbreeScene& scene, EmbreePath path)
+        : m_scene(scene), m_path(path) {}
     void trace(const PixelBlock&, std::span<const Ray> rays, std::span<Hit> hits,
                TraversalCounters&) const override {
-        m_scene.closest_hits(rays, hits, EmbreePath::Stream, /*coherent=*/true);
+        m_scene.closest_hits(rays, hits, m_path, /*coherent=*/true);
     }
     bool has_counters() const override { return false; }
 
   private:
     const EmbreeScene& m_scene;
+    EmbreePath m_path;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -116,7 +118,7 @@ std::unique_ptr<BlockTracer> make_tracer(RenderMethod method, const Geometry& ge
             return std::make_unique<BruteTracer>(geometry);
         case RenderMethod::Embree:
             if (!accel.embree) break;
-            return std::make_unique<EmbreeTracer>(*accel.embree);
+            return make_embree_tracer(*accel.embree, EmbreePath::Stream);
         case RenderMethod::Slcts1D:
         case RenderMethod::Slcts2D:
         case RenderMethod::Hlcts1D:
@@ -127,6 +129,11 @@ std::unique_ptr<BlockTracer> make_tracer(RenderMethod method, const Geometry& ge
     throw std::invalid_argument("make_tracer: method '" +
                                 std::string(method_name(method)) +
                                 "' needs an acceleration structure that was not given");
+}
+
+std::unique_ptr<BlockTracer> make_embree_tracer(const EmbreeScene& scene,
+                                                EmbreePath path) {
+    return std::make_unique<EmbreeTracer>(scene, path);
 }
 
 Vec3 shade(const Scene& scene, const Ray& ray, const Hit& hit, const Vec3& background) {

@@ -20,10 +20,9 @@
 #include "lcts/scene/scene.h"
 #include "lcts/traverse/counters.h"
 #include "lcts/util/progress.h"
+#include "lcts/visibility/embree_scene.h"
 
 namespace lcts {
-
-class EmbreeScene;
 
 /// Closest-hit method used for the primary rays.
 enum class RenderMethod {
@@ -81,6 +80,11 @@ struct RenderAccel {
 /// `accel` lacks the structure the method needs.
 std::unique_ptr<BlockTracer> make_tracer(RenderMethod method, const Geometry& geometry,
                                          const RenderAccel& accel);
+
+/// An Embree tracer through entry point `path` (RenderMethod::Embree is
+/// EmbreePath::Stream: the block as one coherent stream). `scene` is borrowed.
+std::unique_ptr<BlockTracer> make_embree_tracer(const EmbreeScene& scene,
+                                                EmbreePath path);
 
 /// Figures of one rendering.
 struct RenderStats {
