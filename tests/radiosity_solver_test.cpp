@@ -173,7 +173,8 @@ TEST(RadiositySolver, LightThroughASmallHoleIsNotLost) {
                     expected += 1.0 / (std::numbers::pi * r2 * r2);  // cos·cos/(π r²)
                 }
         }
-    expected *= (0.2 / kFloor) * (0.2 / kFloor) * ((l1 - l0) / kLight) * ((l1 - l0) / kLight);
+    expected *=
+        (0.2 / kFloor) * (0.2 / kFloor) * ((l1 - l0) / kLight) * ((l1 - l0) / kLight);
     ASSERT_GT(expected, 0.0);
     EXPECT_NEAR(received, expected, 0.1 * expected)
         << sol.stats.leaves << " leaves, " << sol.stats.links << " links";

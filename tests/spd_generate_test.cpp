@@ -134,8 +134,7 @@ MatchResult match_prims(const std::vector<Prim>& gen, const std::vector<Prim>& r
         const int rows = static_cast<int>(p.v.size()) / p.row;
         std::array<double, 3> c{0, 0, 0};
         for (int r = 0; r < rows; ++r)
-            for (int k = 0; k < 3; ++k)
-                c[k] += p.v[r * p.row + k] / rows;
+            for (int k = 0; k < 3; ++k) c[k] += p.v[r * p.row + k] / rows;
         return std::array<long, 3>{std::lround(c[0] / kCell), std::lround(c[1] / kCell),
                                    std::lround(c[2] / kCell)};
     };

@@ -30,7 +30,9 @@ constexpr std::uint64_t kMountainNumber = 21;
 
 // a << k, or a >> -k when k is negative (sizes above 7, which the published
 // generator does not define).
-std::uint64_t shift(std::uint64_t a, int k) { return k >= 0 ? a << k : a >> -k; }
+std::uint64_t shift(std::uint64_t a, int k) {
+    return k >= 0 ? a << k : a >> -k;
+}
 
 // The seed of the deviate at grid point (x, y) of a size-SF mountain.
 std::uint64_t seed_at(int x, int y, int size) {
@@ -49,7 +51,8 @@ double gaussian(std::uint64_t seed) {
         const std::uint64_t a = (kIncrement + b * kMultiplier) % kModulus;
         b = (kIncrement + a * kMultiplier) % kModulus;
         v1 = static_cast<double>(a) * 2.0 / static_cast<double>(kModulus) - 1.0;
-        const double v2 = static_cast<double>(b) * 2.0 / static_cast<double>(kModulus) - 1.0;
+        const double v2 =
+            static_cast<double>(b) * 2.0 / static_cast<double>(kModulus) - 1.0;
         r = v1 * v1 + v2 * v2;
     } while (r >= 1.0);
     return v1 * std::sqrt(-2.0 * std::log(r) / r);
@@ -63,7 +66,9 @@ class HeightField {
         for (int s = m_n; s > 1; s /= 2) {
             const int hs = s / 2;
             const double rise = hs * 2.0 / m_n * roughness;
-            const auto deviate = [&](int x, int y) { return gaussian(seed_at(x, y, levels)); };
+            const auto deviate = [&](int x, int y) {
+                return gaussian(seed_at(x, y, levels));
+            };
             // Edge midpoints
             for (int y = 0; y <= m_n; y += s)
                 for (int x = 0; x < m_n; x += s)
@@ -76,9 +81,10 @@ class HeightField {
             // Centres
             for (int y = 0; y < m_n; y += s)
                 for (int x = 0; x < m_n; x += s)
-                    at(x + hs, y + hs) = (at(x, y) + at(x + s, y) + at(x + s, y + s) +
-                                          at(x, y + s)) / 4.0 +
-                                         1.4142136 * rise * deviate(x + hs, y + hs);
+                    at(x + hs, y + hs) =
+                        (at(x, y) + at(x + s, y) + at(x + s, y + s) + at(x, y + s)) /
+                            4.0 +
+                        1.4142136 * rise * deviate(x + hs, y + hs);
         }
     }
     int n() const { return m_n; }
