@@ -17,7 +17,7 @@
 //
 // Known gap, hence DISABLED (run it with --gtest_also_run_disabled_tests): at the
 // default settings the per-wall RMS differences are floor 11 %, ceiling 9.8 %,
-// back 5.3 %, left 6.7 %, right 4.4 % (wall means within 0.7–2.9 %). The leaves
+// back 5.3 %, left 6.8 %, right 4.4 % (wall means within 1.0–3.0 %). The leaves
 // are piecewise constant and coarser than the reference where the radiosity
 // varies smoothly (ceiling, upper walls) and straddle the blocks' footprints on
 // the floor; eps 1e-5 with 64 rays still gives 1.6–5.2 %.
