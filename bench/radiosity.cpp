@@ -10,13 +10,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "bench/discussion.h"
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
 #include "radiosity/output.h"
@@ -116,14 +116,7 @@ int main(int argc, char** argv) {
             }
         }
     }
-    std::string discussion;
-    {
-        std::ifstream previous(out);
-        const std::string text((std::istreambuf_iterator<char>(previous)),
-                               std::istreambuf_iterator<char>());
-        const std::size_t at = text.find("\n## Discussion");
-        if (at != std::string::npos) discussion = text.substr(at);
-    }
+    const std::string discussion = lcts::bench::kept_discussion(out);
     std::ofstream(out) << md.str() << discussion;
     std::printf("wrote %s\n", out.c_str());
     return 0;

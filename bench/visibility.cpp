@@ -9,7 +9,8 @@
 // is per run) and reads its stats JSON. All oracles give identical answers, so
 // the solver makes the same refinement decisions and casts the same segments;
 // the benchmark checks that each kd-based oracle's .vtp is byte-identical to kd's.
-// Writes visibility.md and visibility.png into --out.
+// Writes visibility.md and visibility.png into --out (keeping the file's
+// hand-written "## Discussion" section).
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/discussion.h"
 #include "lcts/render/image.h"
 
 namespace fs = std::filesystem;
@@ -296,7 +298,9 @@ int main(int argc, char** argv) {
           "samples per link, one thread; per scene (in table order) one bar per oracle: "
           "kd "
           "(grey), rope (olive), embree (blue), shaft (orange), hlcts (green).\n";
-    std::ofstream(out_dir / "visibility.md") << md.str();
+    const std::string discussion =
+        lcts::bench::kept_discussion(out_dir / "visibility.md");
+    std::ofstream(out_dir / "visibility.md") << md.str() << discussion;
     std::cerr << "wrote " << (out_dir / "visibility.md") << "\n";
     return 0;
 }
