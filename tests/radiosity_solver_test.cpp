@@ -51,10 +51,15 @@ Solution furnace(const Vec3& e, float rho, const SolverParams& p) {
     return solve(sb.scene, p);
 }
 
-// Per patch (area average) and per leaf: B = E/(1−ρ). Known gap: leaves at the
-// minimum area next to a box edge or corner deviate by up to a few percent
-// (their ancestors' links average the near-field kernel); the 0.5% per-leaf
-// bound of the specification is checked in the disabled test below.
+// Per patch (area average) and per leaf: B = E/(1−ρ). Known gap: the 0.5%
+// per-leaf bound of the specification (the disabled test below) fails. With
+// eps = min area = 1e-5 the worst leaf, in a corner, is 37% high and most
+// leaves are off by more than 0.5%: a link at an ancestor passes its
+// area-averaged transport to every descendant, and BF·A bounds the power a
+// link misplaces, not the radiosity error of one small descendant (for that
+// corner leaf the links of its ancestors sum to ΣF = 1.53, its own
+// hemisphere to 1.00). Attaching every link at the leaves meets 1% but takes
+// 490 links per leaf.
 TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
     const float rho = 0.5f;
     const Vec3 e(1.0f, 2.0f, 0.5f);
