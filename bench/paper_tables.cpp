@@ -188,8 +188,9 @@ int main(int argc, char** argv) {
        << " thread(s), own camera of each SPD scene). Each cell: **ours** / paper. "
        << "α = traversal steps relative to hierarchical, η = ray-shooting time "
        << "relative to hierarchical (LCTS construction included), γ = share of "
-       << "LCTSs with ≥ 1 leaf. Times are wall clock on a shared 2-core machine "
-       << "(other jobs were running), so η is noisy; α and TSPR are exact counts.\n\n";
+       << "LCTSs with ≥ 1 leaf. Times are wall clock on a 2-core machine, one run per "
+       << "cell, so η carries run-to-run noise (other jobs on the machine inflate it); α "
+       << "and TSPR are exact counts.\n\n";
     std::vector<KdPreset> ps;
     if (presets != "default") ps.push_back(KdPreset::Paper);
     if (presets != "paper") ps.push_back(KdPreset::Default);
@@ -424,9 +425,8 @@ int main(int argc, char** argv) {
           "recording the boundary rays). The rest is traversal from the cut, which saves "
           "the steps α shows but computes entry/exit points per entry; on a current CPU "
           "a TA_B^rec step costs a few nanoseconds (on the paper's R10000 far more), so "
-          "the steps saved do not repay the construction. τ and η are wall clock on a "
-          "shared 2-core machine and vary by up to ±30 % between runs; α and TSPR are "
-          "exact counts.\n- **Embree** (rtcIntersect1 per ray, or rtcIntersect1M per "
+          "the steps saved do not repay the construction. τ and η are wall clock, one run "
+          "per cell; α and TSPR are exact counts.\n- **Embree** (rtcIntersect1 per ray, or rtcIntersect1M per "
           "16×16 block) is faster than every kd method here: see the `Mrays/s ÷` rows.\n"
           "- **Resolutions.** η at 4096² and Table 3 up to 4096² are measured for the "
           "`paper` preset (full images, every pixel); the `default` preset is measured "
