@@ -20,7 +20,7 @@
 // back 5.3 %, left 6.8 %, right 4.4 % (wall means within 1.0–3.0 %). The leaves
 // are piecewise constant and coarser than the reference where the radiosity
 // varies smoothly (ceiling, upper walls) and straddle the blocks' footprints on
-// the floor; eps 1e-5 with 64 rays still gives 1.6–5.2 %.
+// the floor; eps 1e-5 with 64 rays still gives 1.8–5.3 % (wall means within 1.3 %).
 #include <gtest/gtest.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
