@@ -288,7 +288,7 @@ class Builder {
         right.cell.lo[k] = s;
 
         std::vector<std::uint8_t> side(n);
-        std::vector<std::uint32_t> to_left(n, kNoPrimitive), to_right(n, kNoPrimitive);
+        std::vector<std::uint32_t> local(n);  // id in its child (side kLeft or kRight)
         std::vector<std::uint32_t> both;
         for (std::size_t i = 0; i < n; ++i) {
             const float lo = in.boxes[i].lo[k], hi = in.boxes[i].hi[k];
@@ -301,11 +301,11 @@ class Builder {
             else
                 side[i] = kBoth;
             if (side[i] == kLeft) {
-                to_left[i] = static_cast<std::uint32_t>(left.prims.size());
+                local[i] = static_cast<std::uint32_t>(left.prims.size());
                 left.prims.push_back(in.prims[i]);
                 left.boxes.push_back(in.boxes[i]);
             } else if (side[i] == kRight) {
-                to_right[i] = static_cast<std::uint32_t>(right.prims.size());
+                local[i] = static_cast<std::uint32_t>(right.prims.size());
                 right.prims.push_back(in.prims[i]);
                 right.boxes.push_back(in.boxes[i]);
             } else {
@@ -335,9 +335,9 @@ class Builder {
             r_old.reserve(in.events[j].size());
             for (const Event& e : in.events[j]) {
                 if (side[e.ref] == kLeft)
-                    l_old.push_back({e.pos, to_left[e.ref], e.type});
+                    l_old.push_back({e.pos, local[e.ref], e.type});
                 else if (side[e.ref] == kRight)
-                    r_old.push_back({e.pos, to_right[e.ref], e.type});
+                    r_old.push_back({e.pos, local[e.ref], e.type});
             }
             for (std::uint32_t r : new_left) add_events(l_new, left.boxes[r], j, r);
             for (std::uint32_t r : new_right) add_events(r_new, right.boxes[r], j, r);
