@@ -136,8 +136,12 @@ TEST(Shaft, ClassificationIsConservative) {
                     Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(box.extent());
                 inside += shaft.contains(x);
             }
-            if (side == ShaftSide::Outside) EXPECT_EQ(inside, 0) << "seed " << seed;
-            if (side == ShaftSide::Inside) EXPECT_EQ(inside, n) << "seed " << seed;
+            if (side == ShaftSide::Outside) {
+                EXPECT_EQ(inside, 0) << "seed " << seed;
+            }
+            if (side == ShaftSide::Inside) {
+                EXPECT_EQ(inside, n) << "seed " << seed;
+            }
         }
     }
 }

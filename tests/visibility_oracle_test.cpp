@@ -22,10 +22,14 @@ Geometry make_scene(std::uint32_t seed, std::uint32_t& recv, std::uint32_t& src)
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (int i = 0; i < 40; ++i) {
         const Vec3 c(u(rng), u(rng), 0.2f + 1.6f * u(rng));
-        auto jitter = [&] {
-            return Vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f) * 0.3f;
+        // Returns a Vec3, not an Eigen expression that would refer to a
+        // temporary gone at the return.
+        auto jitter = [&]() -> Vec3 {
+            const float x = u(rng) - 0.5f, y = u(rng) - 0.5f, z = u(rng) - 0.5f;
+            return 0.3f * Vec3(x, y, z);
         };
-        g.add_triangle(c + jitter(), c + jitter(), c + jitter());
+        const Vec3 p0 = c + jitter(), p1 = c + jitter(), p2 = c + jitter();
+        g.add_triangle(p0, p1, p2);
     }
     return g;
 }
