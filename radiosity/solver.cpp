@@ -87,10 +87,9 @@ class Solver {
     const lcts::KdTree* m_tree;
     std::unique_ptr<lcts::VisibilityOracle> m_oracle;
     Solution m_sol;
-    double m_power = 0.0;         // Σ max_rgb(E)·A
-    double m_min_area = 0.0;      // absolute
-    double m_unseen_bound = 1.0;  // min(1, 3 / rays)
-    double m_floor = 0.0;         // radiosity floor for relative changes
+    double m_power = 0.0;     // Σ max_rgb(E)·A
+    double m_min_area = 0.0;  // absolute
+    double m_floor = 0.0;     // radiosity floor for relative changes
     double m_plane_tol = 0.0;
     tbb::combinable<lcts::OracleCounters> m_counters;
     tbb::combinable<double> m_vis_seconds;
@@ -274,6 +273,7 @@ bool Solver::refine_round() {
     const std::size_t before = el.size();
     std::vector<std::atomic<std::uint8_t>> split(before);
     const double threshold = m_params.eps * m_power;
+    const double unseen_bound = std::min(1.0, 3.0 / std::max(1, m_params.rays));
     std::atomic<bool> any{false};
 
     // Decide per link (BF criterion); mark the elements to subdivide.
@@ -286,7 +286,7 @@ bool Solver::refine_round() {
             // all blocked, and only to the visible fraction such links may
             // still have: with N blocked samples it is below 3/N at 95%
             // confidence (rule of three).
-            const double seen = l.visibility > 0.0f ? 1.0 : m_unseen_bound;
+            const double seen = l.visibility > 0.0f ? 1.0 : unseen_bound;
             const double err = static_cast<double>(es.radiosity.maxCoeff()) *
                                l.form_factor_max * seen * er.area;
             if (err <= threshold) continue;
@@ -430,7 +430,6 @@ Solution Solver::run() {
     }
     m_floor = std::max(1e-30, 1e-6 * m_floor);
     m_min_area = m_params.min_area * m_sol.total_area;
-    m_unseen_bound = std::min(1.0, 3.0 / std::max(1, m_params.rays));
     m_plane_tol = 1e-6 * static_cast<double>(box.extent().maxCoeff());
 
     tbb::task_arena arena(m_params.threads > 0 ? m_params.threads

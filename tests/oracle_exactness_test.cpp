@@ -31,6 +31,13 @@ Quad sub_quad(std::span<const Vec3> q, float u0, float u1, float v0, float v1) {
     return {at(u0, v0), at(u1, v0), at(u1, v1), at(u0, v1)};
 }
 
+// Quadrant k (0..3: u from bit 0, v from bit 1) of a convex quad, as the
+// solver's quadtree splits it.
+Quad quadrant(std::span<const Vec3> q, int k) {
+    const float u0 = 0.5f * (k & 1), v0 = 0.5f * (k >> 1);
+    return sub_quad(q, u0, u0 + 0.5f, v0, v0 + 0.5f);
+}
+
 struct Oracles {
     explicit Oracles(const KdTree& tree)
         : kd(tree),
@@ -68,8 +75,7 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
         << "hlcts without improvements, seed " << seed;
     ++compared;
     for (int child = 0; child < 4; ++child) {
-        const float u0 = 0.5f * (child & 1), v0 = 0.5f * (child >> 1);
-        const Quad rc = sub_quad(r, u0, u0 + 0.5f, v0, v0 + 0.5f);
+        const Quad rc = quadrant(r, child);
         VisibilityQuery cq = q;
         cq.receiver = {rc, rprim};
         cq.seed = seed * 4 + child + 1;
@@ -90,8 +96,7 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
         // Grandchildren: split the source of the child link (both corner sets
         // now mix shared and new histories).
         for (int g = 0; g < 4; ++g) {
-            const float gu = 0.5f * (g & 1), gv = 0.5f * (g >> 1);
-            const Quad sc = sub_quad(s, gu, gu + 0.5f, gv, gv + 0.5f);
+            const Quad sc = quadrant(s, g);
             VisibilityQuery gq = cq;
             gq.source = {sc, sprim};
             gq.seed = cq.seed * 4 + g + 1;
@@ -168,8 +173,7 @@ TEST(VisibilityOracles, SiblingsTraceSharedBoundarySegmentsOnce) {
     EXPECT_EQ(parent_counters.boundary_rays, 16u);
     OracleCounters children;
     for (int child = 0; child < 4; ++child) {
-        const float u0 = 0.5f * (child & 1), v0 = 0.5f * (child >> 1);
-        const Quad rc = sub_quad(r, u0, u0 + 0.5f, v0, v0 + 0.5f);
+        const Quad rc = quadrant(r, child);
         VisibilityQuery cq = q;
         cq.receiver = {rc, quads[0]};
         cq.seed = static_cast<std::uint64_t>(child) + 1;
