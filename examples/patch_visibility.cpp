@@ -3,8 +3,9 @@
 //   example_patch_visibility SCENE MATERIAL_A MATERIAL_B [METHOD] [SAMPLES]
 //
 // Loads SCENE (.obj/.nff/.ply), builds the kd-tree, takes the first convex
-// polygon of each named material as a patch and prints the unoccluded fraction
-// of SAMPLES segments between them (METHOD: kd, rope, shaft or embree).
+// polygon of each named material as a patch and prints the visibility between
+// them: the unblocked share of the form factor over SAMPLES segments (METHOD:
+// kd, rope, shaft, hlcts or embree).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>

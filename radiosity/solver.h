@@ -89,7 +89,7 @@ struct LinkDetail {
 struct Link {
     std::uint32_t source = 0;
     float form_factor = 0.0f;      ///< unoccluded F_receiver,source estimate
-    float visibility = 1.0f;       ///< oracle's unoccluded fraction
+    float visibility = 1.0f;       ///< oracle's visibility (unblocked share of F)
     float form_factor_max = 0.0f;  ///< largest receiver-point form factor
     std::uint8_t decision = 0;     ///< refinement scratch
     lcts::OracleStatePtr state;    ///< oracle state (null after refinement ends)

@@ -49,19 +49,102 @@ TEST(VisibilityOracle, BackendsMatchBruteForceOnTheSameSegments) {
         q.samples = 64;
         q.seed = seed * 7919u;
         std::vector<Ray> segs(64);
+        std::vector<double> weight(64);
         link_segments(q.receiver, q.source, 64, q.seed, segs);
+        segment_weights(q.receiver, q.source, segs, weight);
         IgnorePrims ignore;
         ignore.ids = {recv, src};
-        int visible = 0;
+        std::vector<std::uint8_t> blocked(64);
         TraversalCounters tc;
-        for (const Ray& r : segs) visible += any_hit_brute(g, r, tc, ignore) ? 0 : 1;
+        for (int i = 0; i < 64; ++i) blocked[i] = any_hit_brute(g, segs[i], tc, ignore);
+        const float expected = weighted_visibility(weight, blocked);
+        // Embree's watertight test may decide a segment grazing an edge the
+        // other way: allow the heaviest segment's share.
+        double total = 0.0, heaviest = 0.0;
+        for (double w : weight) {
+            total += w;
+            heaviest = std::max(heaviest, w);
+        }
+        const double one_segment = total > 0.0 ? heaviest / total : 1.0 / 64.0;
         OracleCounters c;
         const float vk = kd->query(q, c).visibility;
         const float ve = em->query(q, c).visibility;
-        EXPECT_FLOAT_EQ(vk, visible / 64.0f) << "seed " << seed;
-        EXPECT_NEAR(ve, visible / 64.0f, 1.5f / 64.0f) << "seed " << seed;
+        EXPECT_EQ(vk, expected) << "seed " << seed;
+        EXPECT_NEAR(ve, expected, 1.01 * one_segment + 1e-6) << "seed " << seed;
         EXPECT_EQ(c.links, 2u);
         EXPECT_EQ(c.rays, 128u);
+    }
+}
+
+TEST(VisibilityOracle, SegmentsWeighTheirFormFactorKernel) {
+    // Receiver: unit square in z = 0 facing +z. Source: unit square in z = 1
+    // facing −z; a second source in z = 1 facing +z (away from the receiver).
+    const std::vector<Vec3> recv{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const std::vector<Vec3> down{{0, 0, 1}, {0, 1, 1}, {1, 1, 1}, {1, 0, 1}};
+    const std::vector<Vec3> up{{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const LinkPolygon r{recv, 0}, s{down, 1}, away{up, 2};
+    const std::vector<Ray> segs{Ray{{0.5f, 0.5f, 0}, {0, 0, 1}, 0, 1},
+                                Ray{{0, 0.5f, 0}, {1, 0, 1}, 0, 1}};
+    std::vector<double> w(2);
+    segment_weights(r, s, segs, w);
+    EXPECT_DOUBLE_EQ(w[0], 1.0);   // cos 0 · cos 0 / 1²
+    EXPECT_DOUBLE_EQ(w[1], 0.25);  // cos 45° · cos 45° / (√2)²
+    segment_weights(r, away, segs, w);
+    EXPECT_EQ(w[0], 0.0);
+    EXPECT_EQ(w[1], 0.0);
+    // Weighted: the blocked heavy segment dominates; no weight: plain fraction.
+    const std::vector<double> some{3.0, 1.0}, none{0.0, 0.0};
+    const std::vector<std::uint8_t> first_blocked{1, 0};
+    EXPECT_FLOAT_EQ(weighted_visibility(some, first_blocked), 0.25f);
+    EXPECT_FLOAT_EQ(weighted_visibility(none, first_blocked), 0.5f);
+}
+
+// A link from a block's side face to the floor it stands on: floor points
+// under the block lie behind the face, so the segments to them are blocked by
+// the block but carry none of the form factor. Every segment to the floor in
+// front of the face is free, so the visibility is exactly 1 for every backend
+// (an area-weighted count would give about the share of the floor in front).
+TEST(VisibilityOracle, SamplesBehindTheReceiverDoNotCountAsBlocked) {
+    Geometry g;
+    const std::vector<Vec3> floor{{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}};
+    const std::uint32_t floor_id = g.add_polygon(floor);
+    // Unit cube [0,1]³ on the floor; its +x face is the receiver.
+    const std::vector<Vec3> face{{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}};
+    const std::uint32_t face_id = g.add_polygon(face);
+    const std::vector<std::vector<Vec3>> others{
+        {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}},   // −x
+        {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}},   // +y (top)
+        {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}},   // −z
+        {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};  // +z
+    for (const auto& q : others) g.add_polygon(q);
+    const KdTree tree(g, KdBuildParams::standard());
+    // The floor under and behind the block: x in [-2, 1], beside it x in [1, 2].
+    const std::vector<Vec3> strip{{-2, 0, 0}, {-2, 0, 1}, {2, 0, 1}, {2, 0, 0}};
+    VisibilityQuery q;
+    q.receiver = {face, face_id};
+    q.source = {strip, floor_id};
+    q.samples = 64;
+    q.seed = 11;
+    std::vector<Ray> segs(64);
+    link_segments(q.receiver, q.source, 64, q.seed, segs);
+    // The case the weights are for: many segments end behind the face and
+    // some of those pass through the block's far side.
+    IgnorePrims ignore;
+    ignore.ids = {face_id, floor_id};
+    TraversalCounters tc;
+    int behind = 0, blocked = 0;
+    for (const Ray& ray : segs) {
+        behind += ray.at(1.0f).x() < 1.0f ? 1 : 0;
+        blocked += any_hit_brute(g, ray, tc, ignore) ? 1 : 0;
+    }
+    ASSERT_GT(behind, 16);
+    ASSERT_GT(blocked, 8);
+    for (VisibilityMethod m :
+         {VisibilityMethod::Kd, VisibilityMethod::Embree, VisibilityMethod::Rope,
+          VisibilityMethod::Shaft, VisibilityMethod::Hlcts}) {
+        const auto oracle = make_visibility_oracle(m, g, &tree);
+        OracleCounters c;
+        EXPECT_EQ(oracle->query(q, c).visibility, 1.0f) << method_name(m);
     }
 }
 

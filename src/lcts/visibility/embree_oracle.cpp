@@ -1,7 +1,5 @@
 #include "lcts/visibility/embree_oracle.h"
 
-#include <vector>
-
 namespace lcts {
 
 EmbreeOracle::EmbreeOracle(const Geometry& geometry)
@@ -14,20 +12,13 @@ VisibilityAnswer EmbreeOracle::query(const VisibilityQuery& q,
         ++counters.links_without_rays;
         return {};
     }
-    const auto n = static_cast<std::size_t>(q.samples);
-    thread_local std::vector<Ray> segments;
-    thread_local std::vector<std::uint8_t> blocked;
-    segments.resize(n);
-    blocked.resize(n);
-    link_segments(q.receiver, q.source, q.samples, q.seed, segments);
+    const LinkSamples s = link_samples(q);
     IgnorePrims ignore;
     ignore.ids = {q.receiver.prim, q.source.prim};
-    m_scene->occluded(segments, blocked, EmbreePath::Packet16, /*coherent=*/true,
+    m_scene->occluded(s.segments, s.blocked, EmbreePath::Packet16, /*coherent=*/true,
                       std::span<const IgnorePrims>(&ignore, 1));
-    std::size_t visible = 0;
-    for (std::uint8_t b : blocked) visible += b == 0 ? 1 : 0;
-    counters.rays += n;
-    return {static_cast<float>(visible) / static_cast<float>(n), nullptr};
+    counters.rays += s.segments.size();
+    return {weighted_visibility(s.weight, s.blocked), nullptr};
 }
 
 }  // namespace lcts

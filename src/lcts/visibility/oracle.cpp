@@ -113,4 +113,44 @@ void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n
     }
 }
 
+void segment_weights(const LinkPolygon& receiver, const LinkPolygon& source,
+                     std::span<const Ray> segments, std::span<double> weight) {
+    const Vec3d nr = newell_normal(receiver.vertices).normalized();
+    const Vec3d ns = newell_normal(source.vertices).normalized();
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+        const Vec3d d = segments[i].dir.cast<double>();  // receiver → source
+        const double cr = nr.dot(d), cs = -ns.dot(d), r2 = d.squaredNorm();
+        weight[i] = cr > 0.0 && cs > 0.0 && r2 > 0.0 ? cr * cs / (r2 * r2) : 0.0;
+    }
+}
+
+float weighted_visibility(std::span<const double> weight,
+                          std::span<const std::uint8_t> blocked) {
+    double total = 0.0, open = 0.0;
+    std::size_t unblocked = 0;
+    for (std::size_t i = 0; i < weight.size(); ++i) {
+        total += weight[i];
+        if (blocked[i] == 0) {
+            open += weight[i];
+            ++unblocked;
+        }
+    }
+    if (total > 0.0) return static_cast<float>(open / total);
+    if (weight.empty()) return 1.0f;
+    return static_cast<float>(unblocked) / static_cast<float>(weight.size());
+}
+
+LinkSamples link_samples(const VisibilityQuery& q) {
+    thread_local std::vector<Ray> segments;
+    thread_local std::vector<double> weight;
+    thread_local std::vector<std::uint8_t> blocked;
+    const auto n = static_cast<std::size_t>(std::max(0, q.samples));
+    segments.resize(n);
+    weight.resize(n);
+    blocked.assign(n, 0);
+    link_segments(q.receiver, q.source, q.samples, q.seed, segments);
+    segment_weights(q.receiver, q.source, segments, weight);
+    return {segments, weight, blocked};
+}
+
 }  // namespace lcts

@@ -1,8 +1,9 @@
 #pragma once
-// The visibility oracle: the fraction of a link's sample segments between two
-// convex planar polygons that no other primitive blocks. Every backend (kd,
-// embree, and later hlcts, shaft) implements this one interface, casts the same
-// segments (link_segments below) and so returns the same answer for the same
+// The visibility oracle: the share of a link's unoccluded form factor that no
+// other primitive blocks, estimated from sample segments between two convex
+// planar polygons. Every backend (kd, embree, rope, shaft, hlcts) implements
+// this one interface, casts the same segments (link_segments below), weighs
+// them alike (segment_weights) and so returns the same answer for the same
 // link. Backends may keep per-link state (an HLCTS, a shaft candidate list) and
 // receive the parent link's state when the solver refines a link, so a child
 // query can start from its parent's work or be decided without casting rays.
@@ -65,8 +66,9 @@ struct VisibilityQuery {
     bool want_state = true;
 };
 
-/// The answer: the unoccluded fraction of the samples, in [0, 1], and the
-/// backend's state for this link (null when the backend keeps none).
+/// The answer: the visibility of the link in [0, 1] (weighted_visibility of its
+/// segments) and the backend's state for this link (null when the backend
+/// keeps none).
 struct VisibilityAnswer {
     float visibility = 1.0f;
     OracleStatePtr state;
@@ -136,26 +138,53 @@ Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v);
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
                    std::uint64_t seed, std::span<Ray> out);
 
+/// Each segment's weight in the link's visibility, written to `weight` (size
+/// >= segments.size()): the point-to-point form-factor kernel
+/// cos θ_r · cos θ_s / r² of its end points, and 0 when an end point lies on
+/// or behind the other polygon's front side. Front sides are the right-hand
+/// normals of the vertex orders (the receiver's must face the source and the
+/// source's the receiver for a link to carry energy). Weighting by the kernel
+/// makes the visibility the blocked share of the form factor rather than of
+/// the polygons' areas: sample pairs that cannot see each other whatever lies
+/// between them, such as floor points under a block for a link from the
+/// block's side face, do not count as blocked.
+void segment_weights(const LinkPolygon& receiver, const LinkPolygon& source,
+                     std::span<const Ray> segments, std::span<double> weight);
+
+/// A link's visibility from its segments' weights and blocked flags (non-zero:
+/// blocked): Σ weight of the unblocked segments / Σ weight, summed in index
+/// order so every backend gets the same float; the unblocked fraction of the
+/// segments when every weight is 0.
+float weighted_visibility(std::span<const double> weight,
+                          std::span<const std::uint8_t> blocked);
+
+/// A link's sample segments with their weights, in per-thread buffers that
+/// live until the thread's next call: link_segments and segment_weights for
+/// query `q`, and a `blocked` array of the same size, zeroed.
+struct LinkSamples {
+    std::span<const Ray> segments;
+    std::span<const double> weight;
+    std::span<std::uint8_t> blocked;
+};
+LinkSamples link_samples(const VisibilityQuery& q);
+
 /// Casts the query's sample segments, one `occluded(ray, ignore, counters)`
-/// call each (`ignore` holds the link's two primitives), and returns the
-/// unoccluded fraction; adds the rays, traversal steps and intersection tests
+/// call each (`ignore` holds the link's two primitives), and returns their
+/// weighted_visibility; adds the rays, traversal steps and intersection tests
 /// to `counters`. The shared loop of the backends that trace every segment.
 template <class Occluded>
 float cast_link_segments(const VisibilityQuery& q, OracleCounters& counters,
                          Occluded&& occluded) {
-    thread_local std::vector<Ray> segments;
-    segments.resize(static_cast<std::size_t>(q.samples));
-    link_segments(q.receiver, q.source, q.samples, q.seed, segments);
+    const LinkSamples s = link_samples(q);
     IgnorePrims ignore;
     ignore.ids = {q.receiver.prim, q.source.prim};
     TraversalCounters tc;
-    int visible = 0;
-    for (const Ray& ray : segments)
-        if (!occluded(ray, ignore, tc)) ++visible;
+    for (std::size_t i = 0; i < s.segments.size(); ++i)
+        s.blocked[i] = occluded(s.segments[i], ignore, tc) ? 1 : 0;
     counters.rays += static_cast<std::uint64_t>(q.samples);
     counters.traversal_steps += tc.steps;
     counters.intersections += tc.intersections;
-    return static_cast<float>(visible) / static_cast<float>(q.samples);
+    return weighted_visibility(s.weight, s.blocked);
 }
 
 /// SplitMix64 step: a well-mixed 64-bit value from `state`, which advances.

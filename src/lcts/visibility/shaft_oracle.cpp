@@ -256,11 +256,9 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
         return answer;
     }
 
-    thread_local std::vector<Ray> segments;
-    segments.resize(static_cast<std::size_t>(q.samples));
-    link_segments(q.receiver, q.source, q.samples, q.seed, segments);
-    int visible = 0;
-    for (const Ray& ray : segments) {
+    const LinkSamples samples = link_samples(q);
+    for (std::size_t i = 0; i < samples.segments.size(); ++i) {
+        const Ray& ray = samples.segments[i];
         bool blocked = false;
         float t;
         for (std::uint32_t p : state->blockers) {
@@ -282,10 +280,10 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
                 }
             }
         }
-        visible += !blocked;
+        samples.blocked[i] = blocked ? 1 : 0;
     }
     counters.rays += static_cast<std::uint64_t>(q.samples);
-    answer.visibility = static_cast<float>(visible) / static_cast<float>(q.samples);
+    answer.visibility = weighted_visibility(samples.weight, samples.blocked);
     return answer;
 }
 
