@@ -1,9 +1,12 @@
 #include "radiosity/form_factor.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
+#include "lcts/geometry/primitives.h"
 #include "lcts/visibility/oracle.h"
 
 namespace radiosity {
@@ -50,6 +53,67 @@ double point_polygon_form_factor(const Vec3d& x, const Vec3d& n,
         sum += beta * n.dot(c) / cn;
     }
     return std::abs(sum) / (2.0 * std::numbers::pi);
+}
+
+namespace {
+
+// Distance from x to segment [p, q].
+double point_segment_distance(const Vec3d& x, const Vec3d& p, const Vec3d& q) {
+    const Vec3d d = q - p;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((x - p).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (p + t * d - x).norm();
+}
+
+// Distance from x to the convex planar polygon `poly`.
+double point_polygon_distance(const Vec3d& x, std::span<const Vec3> poly) {
+    const Vec3d n = lcts::newell_normal(poly).normalized();
+    const Vec3d p0 = poly[0].cast<double>();
+    const double height = n.dot(x - p0);
+    const Vec3d y = x - height * n;  // x projected onto the plane
+    bool inside = true;
+    double edge = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Vec3d a = poly[i].cast<double>();
+        const Vec3d b = poly[(i + 1) % poly.size()].cast<double>();
+        if ((b - a).cross(y - a).dot(n) < 0.0) inside = false;
+        edge = std::min(edge, point_segment_distance(x, a, b));
+    }
+    return inside ? std::abs(height) : edge;
+}
+
+// Distance between segments [p0, p1] and [q0, q1].
+double segment_distance(const Vec3d& p0, const Vec3d& p1, const Vec3d& q0,
+                        const Vec3d& q1) {
+    const Vec3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+    const double b = d1.dot(d2), c = d1.dot(r), denom = a * e - b * b;
+    // Closest points of the lines, clamped to the segments (parallel: s = 0).
+    double s =
+        denom > 1e-12 * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+    double t = e > 0.0 ? (b * s + f) / e : 0.0;
+    if (t < 0.0 || t > 1.0) {
+        t = std::clamp(t, 0.0, 1.0);
+        s = a > 0.0 ? std::clamp((b * t - c) / a, 0.0, 1.0) : 0.0;
+    }
+    return (p0 + s * d1 - (q0 + t * d2)).norm();
+}
+
+}  // namespace
+
+double polygon_distance(std::span<const Vec3> a, std::span<const Vec3> b) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec3& v : a)
+        best = std::min(best, point_polygon_distance(v.cast<double>(), b));
+    for (const Vec3& v : b)
+        best = std::min(best, point_polygon_distance(v.cast<double>(), a));
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t j = 0; j < b.size(); ++j)
+            best = std::min(best, segment_distance(a[i].cast<double>(),
+                                                   a[(i + 1) % a.size()].cast<double>(),
+                                                   b[j].cast<double>(),
+                                                   b[(j + 1) % b.size()].cast<double>()));
+    return best;
 }
 
 double element_form_factor(std::span<const Vec3> recv, const Vec3& recv_normal,

@@ -19,6 +19,11 @@ double point_polygon_form_factor(const lcts::Vec3d& x, const lcts::Vec3d& n,
                                  std::span<const lcts::Vec3> poly,
                                  const lcts::Vec3d& poly_normal);
 
+/// The distance between convex planar polygons `a` and `b` (0 when they touch):
+/// the least of vertex-to-polygon and edge-to-edge distances, which is exact
+/// unless the polygons cross each other.
+double polygon_distance(std::span<const lcts::Vec3> a, std::span<const lcts::Vec3> b);
+
 /// F_rs: the area-averaged form factor from convex receiver polygon `recv`
 /// (3 or 4 vertices; a quad is parameterised bilinearly and points weighted by
 /// the Jacobian) to source polygon `src`, estimated at `points` stratified

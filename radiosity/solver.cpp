@@ -213,18 +213,14 @@ Link Solver::evaluate(std::uint32_t r, std::uint32_t s, const lcts::OracleState*
     const std::uint64_t seed = mix(er.key, es.key);
     Link link;
     link.source = s;
-    // Near pairs (gap below twice the receiver's size, e.g. elements sharing an
-    // edge): the point form factor varies fast over the receiver (log
-    // singularity at a shared edge), so use 16x the receiver points.
+    // Near pairs (closer than twice the receiver's size, e.g. elements sharing
+    // an edge, or a small receiver beside a large source): the point form
+    // factor varies fast over the receiver (it falls to 0 along a shared edge
+    // line), so use 16x the receiver points.
     int points = m_params.ff_points;
     double ff_max = 0.0;
-    {
-        float gap = lcts::kInfinity;
-        for (int i = 0; i < er.count; ++i)
-            for (int j = 0; j < es.count; ++j)
-                gap = std::min(gap, (er.v[i] - es.v[j]).squaredNorm());
-        if (gap < 4.0f * er.area) points *= 16;
-    }
+    const double gap = polygon_distance(er.corners(), es.corners());
+    if (gap * gap < 4.0 * er.area) points *= 16;
     const double ff =
         element_form_factor(er.corners(), pr.normal, es.corners(), ps.normal, points,
                             seed ^ 0x9b05688c2b3e6c1full, &ff_max);

@@ -44,6 +44,23 @@ TEST(FormFactor, PointUnderSquareCentre) {
         1e-12);
 }
 
+TEST(FormFactor, PolygonDistance) {
+    const std::vector<Vec3> floor{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const std::vector<Vec3> wall{{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}};
+    const std::vector<Vec3> lid{{0, 0, 1}, {0, 1, 1}, {1, 1, 1}, {1, 0, 1}};
+    EXPECT_EQ(polygon_distance(floor, wall), 0.0);
+    EXPECT_NEAR(polygon_distance(floor, lid), 1.0, 1e-12);
+    // A small square above the floor's interior: vertex-to-polygon.
+    const std::vector<Vec3> chip{
+        {0.4f, 0.4f, 0.25f}, {0.6f, 0.4f, 0.25f}, {0.6f, 0.6f, 0.5f}, {0.4f, 0.6f, 0.5f}};
+    EXPECT_NEAR(polygon_distance(chip, floor), 0.25, 1e-6);
+    EXPECT_NEAR(polygon_distance(floor, chip), 0.25, 1e-6);
+    // Crossed edges one apart: only the edge pair is that close.
+    const std::vector<Vec3> a{{-1, 0, 0}, {1, 0, 0}, {0, 0, -1}};
+    const std::vector<Vec3> b{{0, -1, 1}, {0, 1, 1}, {0, 0, 2}};
+    EXPECT_NEAR(polygon_distance(a, b), 1.0, 1e-12);
+}
+
 TEST(FormFactor, AdjacentElementsStayFinite) {
     // Two unit squares sharing the edge x = 0..1, y = 0, z = 0; one point estimate
     // per element pair is finite and the 16×16 point average is near 0.20004.
