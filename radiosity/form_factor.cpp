@@ -116,9 +116,10 @@ double polygon_distance(std::span<const Vec3> a, std::span<const Vec3> b) {
     return best;
 }
 
-double element_form_factor(std::span<const Vec3> recv, const Vec3& recv_normal,
-                           std::span<const Vec3> src, const Vec3& src_normal, int points,
-                           std::uint64_t seed, double* max_point) {
+FormFactorEstimate element_form_factor(std::span<const Vec3> recv,
+                                       const Vec3& recv_normal, std::span<const Vec3> src,
+                                       const Vec3& src_normal, int points,
+                                       std::uint64_t seed) {
     const int k = std::max(1, static_cast<int>(std::lround(std::sqrt(points))));
     const Vec3d n = recv_normal.cast<double>();
     const Vec3d ns = src_normal.cast<double>();
@@ -128,7 +129,9 @@ double element_form_factor(std::span<const Vec3> recv, const Vec3& recv_normal,
     const bool quad = recv.size() == 4;
     const Vec3d r3 = quad ? recv[3].cast<double>() : r2;
     std::uint64_t state = seed;
-    double sum = 0.0, weight = 0.0, peak = 0.0;
+    double sum = 0.0, weight = 0.0;
+    FormFactorEstimate est;
+    est.min = std::numeric_limits<double>::infinity();
     for (int j = 0; j < k; ++j) {
         for (int i = 0; i < k; ++i) {
             // Jitter strictly inside the stratum: never on an element edge.
@@ -151,13 +154,14 @@ double element_form_factor(std::span<const Vec3> recv, const Vec3& recv_normal,
                 x = r0 + u * (r1 - r0) + v * (r2 - r0);
             }
             const double f = point_polygon_form_factor(x, n, src, ns);
-            peak = std::max(peak, f);
+            est.min = std::min(est.min, f);
+            est.max = std::max(est.max, f);
             sum += w * f;
             weight += w;
         }
     }
-    if (max_point != nullptr) *max_point = peak;
-    return weight > 0.0 ? sum / weight : 0.0;
+    est.mean = weight > 0.0 ? sum / weight : 0.0;
+    return est;
 }
 
 }  // namespace radiosity

@@ -24,16 +24,22 @@ double point_polygon_form_factor(const lcts::Vec3d& x, const lcts::Vec3d& n,
 /// unless the polygons cross each other.
 double polygon_distance(std::span<const lcts::Vec3> a, std::span<const lcts::Vec3> b);
 
+/// An element-to-polygon form factor estimate: the mean over the receiver
+/// points and the least and largest point values (the refinement's bounds).
+struct FormFactorEstimate {
+    double mean = 0.0, min = 0.0, max = 0.0;
+};
+
 /// F_rs: the area-averaged form factor from convex receiver polygon `recv`
 /// (3 or 4 vertices; a quad is parameterised bilinearly and points weighted by
 /// the Jacobian) to source polygon `src`, estimated at `points` stratified
 /// receiver points (a k×k jittered grid, k = round(√points) >= 1) whose
 /// jitter comes from `seed`. Points never lie on the receiver's boundary, so
-/// patches sharing an edge or a vertex give finite values. `max_point`, when
-/// given, receives the largest point value (the refinement's error bound).
-double element_form_factor(std::span<const lcts::Vec3> recv,
-                           const lcts::Vec3& recv_normal, std::span<const lcts::Vec3> src,
-                           const lcts::Vec3& src_normal, int points, std::uint64_t seed,
-                           double* max_point = nullptr);
+/// patches sharing an edge or a vertex give finite values.
+FormFactorEstimate element_form_factor(std::span<const lcts::Vec3> recv,
+                                       const lcts::Vec3& recv_normal,
+                                       std::span<const lcts::Vec3> src,
+                                       const lcts::Vec3& src_normal, int points,
+                                       std::uint64_t seed);
 
 }  // namespace radiosity

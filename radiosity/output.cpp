@@ -539,6 +539,7 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
     j["peak_memory_mb"] = peak_memory_mb();
     j["threads"] = st.threads;
     j["eps"] = params.eps;
+    j["variation"] = params.variation;
     j["min_area"] = params.min_area;
     j["tolerance"] = params.tolerance;
     j["rays_per_link"] = params.rays;

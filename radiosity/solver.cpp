@@ -213,19 +213,23 @@ Link Solver::evaluate(std::uint32_t r, std::uint32_t s, const lcts::OracleState*
     const std::uint64_t seed = mix(er.key, es.key);
     Link link;
     link.source = s;
-    // Near pairs (closer than twice the receiver's size, e.g. elements sharing
-    // an edge, or a small receiver beside a large source): the point form
-    // factor varies fast over the receiver (it falls to 0 along a shared edge
-    // line), so use 16x the receiver points.
+    // Near pairs (closer than √2 times the receiver's diameter: twice the side
+    // of a square; e.g. elements sharing an edge, or a small receiver beside a
+    // large source): the point form factor varies fast over the receiver (it
+    // falls to 0 along a shared edge line), so use 16x the receiver points.
     int points = m_params.ff_points;
-    double ff_max = 0.0;
+    double diameter2 = 0.0;
+    for (int i = 0; i < er.count; ++i)
+        for (int j = i + 1; j < er.count; ++j)
+            diameter2 = std::max<double>(diameter2, (er.v[i] - er.v[j]).squaredNorm());
     const double gap = polygon_distance(er.corners(), es.corners());
-    if (gap * gap < 4.0 * er.area) points *= 16;
-    const double ff =
+    if (gap * gap < 2.0 * diameter2) points *= 16;
+    const FormFactorEstimate ff =
         element_form_factor(er.corners(), pr.normal, es.corners(), ps.normal, points,
-                            seed ^ 0x9b05688c2b3e6c1full, &ff_max);
-    link.form_factor = static_cast<float>(ff);
-    link.form_factor_max = static_cast<float>(ff_max);
+                            seed ^ 0x9b05688c2b3e6c1full);
+    link.form_factor = static_cast<float>(ff.mean);
+    link.form_factor_min = static_cast<float>(ff.min);
+    link.form_factor_max = static_cast<float>(ff.max);
     if (!(link.form_factor > 0.0f)) {
         link.form_factor = 0.0f;
         return link;
@@ -270,11 +274,28 @@ bool Solver::refine_round() {
     std::vector<std::atomic<std::uint8_t>> split(before);
     const double threshold = m_params.eps * m_power;
     const double unseen_bound = std::min(1.0, 3.0 / std::max(1, m_params.rays));
+    const double variation = m_params.variation;
     std::atomic<bool> any{false};
+    auto splittable = [&](const Element& e) {
+        return e.area > m_min_area && e.level < Element::kParamBits;
+    };
+    // Per element: the largest channel difference between it and a child.
+    std::vector<float> spread(variation > 0.0 ? before : 0, 0.0f);
+    parallel_each(spread.size(), [&](std::size_t i) {
+        const Element& e = el[i];
+        if (e.leaf()) return;
+        for (int k = 0; k < 4; ++k)
+            spread[i] = std::max(
+                spread[i],
+                (el[e.first_child + k].radiosity - e.radiosity).cwiseAbs().maxCoeff());
+    });
 
-    // Decide per link (BF criterion); mark the elements to subdivide.
+    // Decide per link (variation, then BF); mark the elements to subdivide.
     parallel_each(before, [&](std::size_t r) {
         const Element& er = el[r];
+        const double rho = m_sol.patches[er.patch].reflectance.maxCoeff();
+        const double allowed =
+            variation * std::max<double>(er.radiosity.maxCoeff(), m_floor);
         for (Link& l : m_sol.links[r]) {
             l.decision = kKeep;
             const Element& es = el[l.source];
@@ -283,13 +304,25 @@ bool Solver::refine_round() {
             // still have: with N blocked samples it is below 3/N at 95%
             // confidence (rule of three).
             const double seen = l.visibility > 0.0f ? 1.0 : unseen_bound;
-            const double err = static_cast<double>(es.radiosity.maxCoeff()) *
-                               l.form_factor_max * seen * er.area;
-            if (err <= threshold) continue;
-            const bool recv = er.area >= es.area;
-            const Element& big = recv ? er : es;
-            if (big.area <= m_min_area || big.level >= Element::kParamBits) continue;
-            l.decision = recv ? kRefineReceiver : kRefineSource;
+            const double b_s = es.radiosity.maxCoeff();
+            Decision d = kKeep;
+            if (variation > 0.0) {
+                const double ff_range = l.form_factor_max - l.form_factor_min;
+                if (rho * b_s * ff_range * seen > allowed && splittable(er))
+                    d = kRefineReceiver;
+                else if (rho * l.form_factor * seen * spread[l.source] > allowed &&
+                         splittable(es))
+                    d = kRefineSource;
+            }
+            if (d == kKeep) {
+                const double err = b_s * l.form_factor_max * seen * er.area;
+                if (err <= threshold) continue;
+                const bool recv = er.area >= es.area;
+                if (!splittable(recv ? er : es)) continue;
+                d = recv ? kRefineReceiver : kRefineSource;
+            }
+            const bool recv = d == kRefineReceiver;
+            l.decision = d;
             split[recv ? r : l.source].store(1, std::memory_order_relaxed);
             any.store(true, std::memory_order_relaxed);
         }

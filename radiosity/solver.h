@@ -31,6 +31,16 @@ struct SolverParams {
     /// all are blocked (such a link may still see its source between the
     /// samples: below 3/N of it at 95% confidence).
     double eps = 1e-4;
+    /// Per-element criterion, off when 0. BF refinement bounds the power a link
+    /// misplaces, not the radiosity of one small descendant of its receiver
+    /// (a link at an ancestor hands its area-averaged transport to every
+    /// descendant). With `variation` > 0 a link is also refined, receiver
+    /// first, while it would change its receiver's radiosity by more than this
+    /// fraction: ρ_r · max_rgb(B_s) · (F_max − F_min) · V̂ > variation · B_r over
+    /// the receiver points (V̂ as in eps), and then, source side, while
+    /// ρ_r · F · V̂ · ΔB_s > variation · B_r, ΔB_s the largest difference between
+    /// the source and one of its children. Costs many more elements.
+    double variation = 0.0;
     int rays = 16;      ///< visibility segments per link
     int ff_points = 4;  ///< receiver points per form-factor estimate (k×k grid)
     /// Minimum element area, relative to the total patch area: an element is
@@ -90,6 +100,7 @@ struct Link {
     std::uint32_t source = 0;
     float form_factor = 0.0f;      ///< unoccluded F_receiver,source estimate
     float visibility = 1.0f;       ///< oracle's visibility (unblocked share of F)
+    float form_factor_min = 0.0f;  ///< least receiver-point form factor
     float form_factor_max = 0.0f;  ///< largest receiver-point form factor
     std::uint8_t decision = 0;     ///< refinement scratch
     lcts::OracleStatePtr state;    ///< oracle state (null after refinement ends)

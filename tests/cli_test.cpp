@@ -146,7 +146,11 @@ TEST_F(Cli, UnknownOptionsAndValuesAreErrors) {
              "render " + quote(scene) + " --method fastest",
              "render " + quote(scene) + " --resolution 0",
              "render " + quote(scene) + " --kd-preset best",
-             "render " + quote(scene) + " --camera 1,2,3", "render", "info"}) {
+             "render " + quote(scene) + " --camera 1,2,3",
+             "solve " + quote(scene) + " --variation -1",
+             "solve " + quote(scene) + " --variation nan",
+             "solve " + quote(scene) + " --eps 0", "solve " + quote(scene) + " --eps nan",
+             "solve " + quote(scene) + " --min-area inf", "render", "info"}) {
         const RunResult r = run(args);
         EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
         EXPECT_FALSE(r.output.empty()) << args;

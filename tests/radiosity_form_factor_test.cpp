@@ -67,7 +67,7 @@ TEST(FormFactor, AdjacentElementsStayFinite) {
     const std::vector<Vec3> floor{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
     const std::vector<Vec3> wall{{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}};
     const double f =
-        element_form_factor(floor, Vec3(0, 0, 1), wall, Vec3(0, 1, 0), 256, 7);
+        element_form_factor(floor, Vec3(0, 0, 1), wall, Vec3(0, 1, 0), 256, 7).mean;
     EXPECT_TRUE(std::isfinite(f));
     EXPECT_NEAR(f, 0.20004377607540316, 0.01 * 0.20004377607540316);
 }

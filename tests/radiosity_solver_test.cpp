@@ -51,15 +51,13 @@ Solution furnace(const Vec3& e, float rho, const SolverParams& p) {
     return solve(sb.scene, p);
 }
 
-// Per patch (area average) and per leaf: B = E/(1−ρ). Known gap: the 0.5%
-// per-leaf bound of the specification (the disabled test below) fails. With
-// eps = min area = 1e-5 the worst leaf, in a corner, is 37% high and most
-// leaves are off by more than 0.5%: a link at an ancestor passes its
-// area-averaged transport to every descendant, and BF·A bounds the power a
-// link misplaces, not the radiosity error of one small descendant (for that
-// corner leaf the links of its ancestors sum to ΣF = 1.53, its own
-// hemisphere to 1.00). Attaching every link at the leaves meets 1% but takes
-// 490 links per leaf.
+// Per patch (area average) and per leaf: B = E/(1−ρ). BF refinement alone
+// bounds per-patch error only: a link at an ancestor passes its area-averaged
+// transport to every descendant, and BF·A bounds the power a link misplaces,
+// not the radiosity of one small descendant (with eps = min area = 1e-5 the
+// worst leaf, in a corner, is 37% high: its ancestors' links sum to ΣF = 1.53,
+// its hemisphere to 1.00). Hence the 5% per-leaf bound here; the variation
+// criterion below gives 0.5% on every leaf.
 TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
     const float rho = 0.5f;
     const Vec3 e(1.0f, 2.0f, 0.5f);
@@ -81,10 +79,16 @@ TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
     EXPECT_LT(std::abs(st.escaped), 0.01 * st.emitted);
 }
 
-TEST(RadiositySolver, DISABLED_FurnaceEveryLeafWithinHalfAPercent) {
+// The specification's furnace: every leaf within 0.5%, with the per-element
+// variation criterion (receiver points' form-factor range; measured: worst
+// leaf 0.47%, at a corner, where the form-factor estimates of a 0.008 × 0.016
+// leaf to the three walls it is near sum to 0.991 instead of 1).
+TEST(RadiositySolver, FurnaceEveryLeafWithinHalfAPercent) {
     const float rho = 0.5f;
     const Vec3 e(1.0f, 2.0f, 0.5f);
-    const Solution sol = furnace(e, rho, cube_params());
+    SolverParams p = cube_params();
+    p.variation = 3e-4;
+    const Solution sol = furnace(e, rho, p);
     const Vec3 expect = e / (1.0f - rho);
     for (std::uint32_t id : sol.leaves())
         for (int c = 0; c < 3; ++c)

@@ -1,9 +1,11 @@
 // `radiosity solve [SCENE] [-o OUT.vtp] [--stats OUT.json] [--image OUT.png]
-// [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E] [--rays N]
-// [--threads N] [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG.
+// [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
+// [--variation V] [--min-area A] [--rays N] [--threads N] [--quiet]`: hierarchical
+// radiosity, written as .vtp, JSON, PNG.
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,7 @@ struct SolveOptions {
     std::string output, stats, image, links;
     std::string visibility = "kd";
     double eps = SolverParams{}.eps;
+    double variation = SolverParams{}.variation;
     double min_area = SolverParams{}.min_area;
     int rays = SolverParams{}.rays;
     int threads = 0;
@@ -43,6 +46,27 @@ std::filesystem::path or_default(const std::string& given, const std::string& st
                                  const char* ext) {
     if (!given.empty()) return given;
     return std::filesystem::path("out") / (stem + ext);
+}
+
+// A check for finite numbers greater than 0, or from 0 on with `zero_allowed`
+// (CLI11's number checks let "nan" through).
+CLI::Validator finite_number(bool zero_allowed) {
+    return CLI::Validator(
+        [zero_allowed](const std::string& text) -> std::string {
+            double v = 0.0;
+            std::size_t used = 0;
+            try {
+                v = std::stod(text, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            const bool ok = used == text.size() && std::isfinite(v) &&
+                            (v > 0.0 || (zero_allowed && v == 0.0));
+            if (ok) return {};
+            return "must be a finite number " +
+                   std::string(zero_allowed ? ">= 0" : "> 0") + ", not '" + text + "'";
+        },
+        zero_allowed ? "NUMBER>=0" : "NUMBER>0");
 }
 
 void run_solve(const SolveOptions& opt) {
@@ -72,6 +96,7 @@ void run_solve(const SolveOptions& opt) {
     SolverParams params;
     params.visibility = *method;
     params.eps = opt.eps;
+    params.variation = opt.variation;
     params.min_area = opt.min_area;
     params.rays = opt.rays;
     params.threads = opt.threads;
@@ -131,11 +156,17 @@ void add_solve_command(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--eps", opt->eps,
                     "BF refinement threshold (relative to emitted power)")
-        ->check(CLI::PositiveNumber)
+        ->check(finite_number(false))
+        ->capture_default_str();
+    sub->add_option("--variation", opt->variation,
+                    "Also refine while a link would change its receiver's radiosity by "
+                    "more than this fraction (0: off; e.g. 1e-3 for every element within "
+                    "about 1%, at many more elements)")
+        ->check(finite_number(true))
         ->capture_default_str();
     sub->add_option("--min-area", opt->min_area,
                     "Minimum element area relative to the scene's total area")
-        ->check(CLI::PositiveNumber)
+        ->check(finite_number(false))
         ->capture_default_str();
     sub->add_option("--rays", opt->rays, "Visibility segments per link")
         ->check(CLI::Range(1, 4096))
