@@ -24,19 +24,21 @@
 
 namespace {
 
-int run_one(const std::string& scene_path, double eps, double variation,
-            const std::string& method, int threads) {
+int run_one(const std::string& scene_path, double eps, double receiver_variation,
+            double source_variation, const std::string& method, int threads) {
     const lcts::Scene scene = lcts::load_scene(scene_path);
     radiosity::SolverParams p;
     p.eps = eps;
-    p.variation = variation;
+    p.receiver_variation = receiver_variation;
+    p.source_variation = source_variation;
     p.visibility = *lcts::parse_method(method);
     p.threads = threads;
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
     const radiosity::Solution sol = radiosity::solve(scene, p, &tree);
     const radiosity::SolveStats& st = sol.stats;
     nlohmann::json j = {{"eps", eps},
-                        {"variation", variation},
+                        {"receiver_variation", receiver_variation},
+                        {"source_variation", source_variation},
                         {"method", method},
                         {"threads", threads},
                         {"leaves", st.leaves},
@@ -60,45 +62,47 @@ int main(int argc, char** argv) {
     std::string scene = "scenes/cornell-box.obj";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--one" && i + 4 < argc)
+        if (a == "--one" && i + 5 < argc)
             return run_one(scene, std::atof(argv[i + 1]), std::atof(argv[i + 2]),
-                           argv[i + 3], std::atoi(argv[i + 4]));
+                           std::atof(argv[i + 3]), argv[i + 4], std::atoi(argv[i + 5]));
         if (a == "--out" && i + 1 < argc)
             out = argv[++i];
         else if (a == "--scene" && i + 1 < argc)
             scene = argv[++i];
     }
-    // (eps, variation, oracles): the BF thresholds with both oracles, then
-    // the per-element variation criterion at the default eps.
+    // (eps, receiver and source variation, oracles): the BF thresholds with
+    // both oracles, then the per-element criteria at the default eps.
     struct Setting {
-        double eps, variation;
+        double eps, receiver_variation, source_variation;
         std::vector<const char*> methods;
     };
     const std::vector<Setting> settings{
-        {3e-4, 0, {"kd", "embree"}}, {1e-4, 0, {"kd", "embree"}},
-        {3e-5, 0, {"kd", "embree"}}, {1e-5, 0, {"kd", "embree"}},
-        {1e-4, 1e-2, {"kd"}},        {1e-4, 3e-3, {"kd"}}};
+        {3e-4, 0, 0, {"kd", "embree"}}, {1e-4, 0, 0, {"kd", "embree"}},
+        {3e-5, 0, 0, {"kd", "embree"}}, {1e-5, 0, 0, {"kd", "embree"}},
+        {1e-4, 0, 2e-3, {"kd"}},        {1e-4, 2e-2, 2e-3, {"kd"}}};
     std::ostringstream md;
     md << "# Radiosity: Cornell box benchmark\n\n"
        << "`bench_radiosity` on `" << scene
        << "`: hierarchical radiosity with default settings (16 visibility "
           "segments per link, minimum element area 1e-4 of the total, tolerance "
-          "1e-4) at four BF thresholds eps, and with the per-element variation "
-          "criterion (`--variation`, 0: off) at the default eps. Seconds are "
-          "wall-clock; `refine` includes the visibility queries, `visibility` is "
-          "the oracle time summed over threads divided by the thread count; peak "
-          "memory is the process's VmHWM (one process per row).\n\n"
-       << "| eps | variation | visibility | threads | leaves | links | links/leaf | "
+          "1e-4) at four BF thresholds eps, and with the per-element criteria "
+          "(`--receiver-variation` R, `--source-variation` S; 0: off) at the "
+          "default eps. Seconds are wall-clock; `refine` includes the visibility "
+          "queries, `visibility` is the oracle time summed over threads divided by "
+          "the thread count; peak memory is the process's VmHWM (one process per "
+          "row).\n\n"
+       << "| eps | R | S | visibility | threads | leaves | links | links/leaf | "
           "rays | rounds | iterations | refine s | visibility s | solve s | total s "
           "| peak MB |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Setting& s : settings) {
         for (const char* method : s.methods) {
             for (int threads : {1, 2}) {
                 const double eps = s.eps;
                 char cmd[1024];
-                std::snprintf(cmd, sizeof cmd, "'%s' --scene '%s' --one %g %g %s %d",
-                              argv[0], scene.c_str(), eps, s.variation, method, threads);
+                std::snprintf(cmd, sizeof cmd, "'%s' --scene '%s' --one %g %g %g %s %d",
+                              argv[0], scene.c_str(), eps, s.receiver_variation,
+                              s.source_variation, method, threads);
                 FILE* f = popen(cmd, "r");
                 if (f == nullptr) return 1;
                 std::string text;
@@ -114,10 +118,10 @@ int main(int argc, char** argv) {
                                      j["solve"].get<double>() + j["setup"].get<double>();
                 char row[1024];
                 std::snprintf(row, sizeof row,
-                              "| %g | %g | %s | %d | %.0f | %llu | %.1f | %llu | %d | "
-                              "%d | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
-                              eps, s.variation, method, threads, leaves,
-                              j["links"].get<unsigned long long>(),
+                              "| %g | %g | %g | %s | %d | %.0f | %llu | %.1f | %llu | "
+                              "%d | %d | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
+                              eps, s.receiver_variation, s.source_variation, method,
+                              threads, leaves, j["links"].get<unsigned long long>(),
                               j["links"].get<double>() / leaves,
                               j["rays"].get<unsigned long long>(), j["rounds"].get<int>(),
                               j["iterations"].get<int>(), j["refine"].get<double>(),

@@ -539,7 +539,8 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
     j["peak_memory_mb"] = peak_memory_mb();
     j["threads"] = st.threads;
     j["eps"] = params.eps;
-    j["variation"] = params.variation;
+    j["receiver_variation"] = params.receiver_variation;
+    j["source_variation"] = params.source_variation;
     j["min_area"] = params.min_area;
     j["tolerance"] = params.tolerance;
     j["rays_per_link"] = params.rays;

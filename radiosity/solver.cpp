@@ -274,28 +274,36 @@ bool Solver::refine_round() {
     std::vector<std::atomic<std::uint8_t>> split(before);
     const double threshold = m_params.eps * m_power;
     const double unseen_bound = std::min(1.0, 3.0 / std::max(1, m_params.rays));
-    const double variation = m_params.variation;
+    const double recv_variation = m_params.receiver_variation;
+    const double src_variation = m_params.source_variation;
     std::atomic<bool> any{false};
     auto splittable = [&](const Element& e) {
         return e.area > m_min_area && e.level < Element::kParamBits;
     };
-    // Per element: the largest channel difference between it and a child.
-    std::vector<float> spread(variation > 0.0 ? before : 0, 0.0f);
-    parallel_each(spread.size(), [&](std::size_t i) {
-        const Element& e = el[i];
-        if (e.leaf()) return;
-        for (int k = 0; k < 4; ++k)
-            spread[i] = std::max(
-                spread[i],
-                (el[e.first_child + k].radiosity - e.radiosity).cwiseAbs().maxCoeff());
-    });
+    // Per element: the range of its leaves' radiosity, largest over the
+    // channels (children come after their parent, so one backward pass).
+    std::vector<float> spread(src_variation > 0.0 ? before : 0, 0.0f);
+    {
+        std::vector<Vec3> lo(spread.size()), hi(spread.size());
+        for (std::size_t i = spread.size(); i-- > 0;) {
+            const Element& e = el[i];
+            lo[i] = hi[i] = e.radiosity;
+            if (e.leaf()) continue;
+            for (int k = 0; k < 4; ++k) {
+                const auto c = static_cast<std::size_t>(e.first_child + k);
+                lo[i] = lo[i].cwiseMin(lo[c]);
+                hi[i] = hi[i].cwiseMax(hi[c]);
+            }
+            spread[i] = (hi[i] - lo[i]).maxCoeff();
+        }
+    }
 
-    // Decide per link (variation, then BF); mark the elements to subdivide.
+    // Decide per link (receiver variation, source variation, then BF); mark
+    // the elements to subdivide.
     parallel_each(before, [&](std::size_t r) {
         const Element& er = el[r];
         const double rho = m_sol.patches[er.patch].reflectance.maxCoeff();
-        const double allowed =
-            variation * std::max<double>(er.radiosity.maxCoeff(), m_floor);
+        const double b_r = std::max<double>(er.radiosity.maxCoeff(), m_floor);
         for (Link& l : m_sol.links[r]) {
             l.decision = kKeep;
             const Element& es = el[l.source];
@@ -306,14 +314,24 @@ bool Solver::refine_round() {
             const double seen = l.visibility > 0.0f ? 1.0 : unseen_bound;
             const double b_s = es.radiosity.maxCoeff();
             Decision d = kKeep;
-            if (variation > 0.0) {
-                const double ff_range = l.form_factor_max - l.form_factor_min;
-                if (rho * b_s * ff_range * seen > allowed && splittable(er))
-                    d = kRefineReceiver;
-                else if (rho * l.form_factor * seen * spread[l.source] > allowed &&
-                         splittable(es))
-                    d = kRefineSource;
-            }
+            // Over the receiver the transport ranges over the points' form
+            // factors, and from 0 when some samples are blocked (a shadow edge
+            // may cross it).
+            const double ff_range =
+                l.form_factor_max - (l.visibility < 1.0f ? 0.0f : l.form_factor_min);
+            const bool vary_r = recv_variation > 0.0 &&
+                                rho * b_s * ff_range * seen > recv_variation * b_r &&
+                                splittable(er);
+            const bool vary_s =
+                src_variation > 0.0 &&
+                rho * l.form_factor * seen * spread[l.source] > src_variation * b_r &&
+                splittable(es);
+            // The receiver first: refining the source would split the link's
+            // form-factor range without narrowing the receiver's.
+            if (vary_r)
+                d = kRefineReceiver;
+            else if (vary_s)
+                d = kRefineSource;
             if (d == kKeep) {
                 const double err = b_s * l.form_factor_max * seen * er.area;
                 if (err <= threshold) continue;

@@ -31,17 +31,22 @@ struct SolverParams {
     /// all are blocked (such a link may still see its source between the
     /// samples: below 3/N of it at 95% confidence).
     double eps = 1e-4;
-    /// Per-element criterion, off when 0. BF refinement bounds the power a link
-    /// misplaces, not the radiosity of one small descendant of its receiver
-    /// (a link at an ancestor hands its area-averaged transport to every
-    /// descendant). With `variation` > 0 a link is also refined, receiver
-    /// first, while it would change its receiver's radiosity by more than this
-    /// fraction: ρ_r · max_rgb(B_s) · (F_max − F_min) · V̂ > variation · B_r over
-    /// the receiver points (V̂ as in eps), and then, source side, while
-    /// ρ_r · F · V̂ · ΔB_s > variation · B_r, ΔB_s the largest difference between
-    /// the source and one of its children. Costs many more elements.
-    double variation = 0.0;
-    int rays = 16;      ///< visibility segments per link
+    /// Per-element criteria, each off when 0. BF refinement bounds the power a
+    /// link misplaces, not the radiosity of one small descendant of its
+    /// receiver (a link at an ancestor hands its area-averaged transport to
+    /// every descendant) nor the bias of an area-averaged source radiosity
+    /// (the same sign for every receiver of a bright or dark region, and it
+    /// accumulates over bounces). With receiver_variation R > 0 a link is
+    /// refined at the receiver while its transport varies over the receiver by
+    /// more than R times the receiver's radiosity:
+    /// ρ_r · max_rgb(B_s) · (F_max − F_min) · V̂ > R · B_r over the receiver
+    /// points (F_min taken as 0 when some samples are blocked; V̂ as in eps).
+    /// Otherwise, with source_variation S > 0, at the source while
+    /// ρ_r · F · V̂ · ΔB_s > S · B_r, ΔB_s the range of the source's leaves'
+    /// radiosity. Both cost many more elements (see docs/results/radiosity.md).
+    double receiver_variation = 0.0;
+    double source_variation = 0.0;  ///< see receiver_variation
+    int rays = 16;                  ///< visibility segments per link
     int ff_points = 4;  ///< receiver points per form-factor estimate (k×k grid)
     /// Minimum element area, relative to the total patch area: an element is
     /// subdivided only while its area exceeds this.

@@ -147,8 +147,8 @@ TEST_F(Cli, UnknownOptionsAndValuesAreErrors) {
              "render " + quote(scene) + " --resolution 0",
              "render " + quote(scene) + " --kd-preset best",
              "render " + quote(scene) + " --camera 1,2,3",
-             "solve " + quote(scene) + " --variation -1",
-             "solve " + quote(scene) + " --variation nan",
+             "solve " + quote(scene) + " --receiver-variation -1",
+             "solve " + quote(scene) + " --source-variation nan",
              "solve " + quote(scene) + " --eps 0", "solve " + quote(scene) + " --eps nan",
              "solve " + quote(scene) + " --min-area inf", "render", "info"}) {
         const RunResult r = run(args);

@@ -9,18 +9,19 @@
 // convergence, RGB. Nothing is stored: the reference is regenerated on every run
 // (seeded, so it is the same every time).
 //
-// The hierarchical solution (SolverParams defaults, as `radiosity solve` runs it) is
-// averaged over each reference element by exact polygon overlap with its leaves and
-// compared wall by wall. The reference's own form factors are checked against an
-// independent estimate: the fraction of cosine-weighted hemisphere rays from each
-// element that first hit the front side of a patch.
+// The hierarchical solution (SolverParams defaults plus the per-element variation
+// criteria, receiver 2e-2 and source 2e-3) is averaged over each reference element
+// by exact polygon overlap with its leaves and compared wall by wall. The
+// reference's own form factors are checked against an independent estimate: the
+// fraction of cosine-weighted hemisphere rays from each element that first hit the
+// front side of a patch. (A path tracer with next-event estimation, 40 000 paths per
+// element, agreed with the reference on 16 sampled elements within 0.3–2.7 %.)
 //
-// Known gap, hence DISABLED (run it with --gtest_also_run_disabled_tests): at the
-// default settings the per-wall RMS differences are floor 11 %, ceiling 9.8 %,
-// back 5.3 %, left 6.8 %, right 4.4 % (wall means within 1.0–3.0 %). The leaves
-// are piecewise constant and coarser than the reference where the radiosity
-// varies smoothly (ceiling, upper walls) and straddle the blocks' footprints on
-// the floor; eps 1e-5 with 64 rays still gives 1.8–5.3 % (wall means within 1.3 %).
+// Measured: RMS per wall floor 1.8 %, ceiling 1.5 %, back 1.5 %, left 1.6 %, right
+// 1.2 % (wall means within 0.1–1.0 %), 22 071 leaves. At the default settings (BF
+// refinement alone) it is floor 11 %, ceiling 9.6 %, back 5.2 %, left 6.6 %, right
+// 4.2 %: leaves coarser than the reference where the radiosity varies, and
+// area-averaged sources that leave the ceiling 2.4 % dark.
 #include <gtest/gtest.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -540,11 +541,14 @@ double seconds_since(Clock::time_point t0) {
 // hierarchical leaves over e. The wall's figure is the largest of the three
 // channels; it must be at most 2% for each of the five walls. The blocks' faces
 // are reported too, not asserted.
-TEST(RadiosityReference, DISABLED_CornellBoxWallsWithinTwoPercentRms) {
+TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
     const lcts::Scene scene = cornell();
 
     auto t0 = Clock::now();
-    const Solution sol = solve(scene, SolverParams{});
+    SolverParams params;
+    params.receiver_variation = 2e-2;
+    params.source_variation = 2e-3;
+    const Solution sol = solve(scene, params);
     const double solve_seconds = seconds_since(t0);
 
     // The reference meshes the same input patches, so patch ids agree.

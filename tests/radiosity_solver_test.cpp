@@ -56,8 +56,8 @@ Solution furnace(const Vec3& e, float rho, const SolverParams& p) {
 // transport to every descendant, and BF·A bounds the power a link misplaces,
 // not the radiosity of one small descendant (with eps = min area = 1e-5 the
 // worst leaf, in a corner, is 37% high: its ancestors' links sum to ΣF = 1.53,
-// its hemisphere to 1.00). Hence the 5% per-leaf bound here; the variation
-// criterion below gives 0.5% on every leaf.
+// its hemisphere to 1.00). Hence the 5% per-leaf bound here; the receiver
+// variation criterion below gives 0.5% on every leaf.
 TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
     const float rho = 0.5f;
     const Vec3 e(1.0f, 2.0f, 0.5f);
@@ -79,15 +79,16 @@ TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
     EXPECT_LT(std::abs(st.escaped), 0.01 * st.emitted);
 }
 
-// The specification's furnace: every leaf within 0.5%, with the per-element
-// variation criterion (receiver points' form-factor range; measured: worst
-// leaf 0.47%, at a corner, where the form-factor estimates of a 0.008 × 0.016
-// leaf to the three walls it is near sum to 0.991 instead of 1).
+// The specification's furnace: every leaf within 0.5%, with the receiver
+// variation criterion (the receiver points' form-factor range; measured:
+// worst of 196 608 leaves 0.47%, at a corner, where the form-factor estimates
+// of a 0.008 × 0.016 leaf to the walls it is near sum to 0.991 instead of 1).
+// The radiosity is uniform, so the source criterion has nothing to refine.
 TEST(RadiositySolver, FurnaceEveryLeafWithinHalfAPercent) {
     const float rho = 0.5f;
     const Vec3 e(1.0f, 2.0f, 0.5f);
     SolverParams p = cube_params();
-    p.variation = 3e-4;
+    p.receiver_variation = 3e-4;
     const Solution sol = furnace(e, rho, p);
     const Vec3 expect = e / (1.0f - rho);
     for (std::uint32_t id : sol.leaves())

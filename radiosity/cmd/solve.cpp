@@ -1,7 +1,7 @@
 // `radiosity solve [SCENE] [-o OUT.vtp] [--stats OUT.json] [--image OUT.png]
 // [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
-// [--variation V] [--min-area A] [--rays N] [--threads N] [--quiet]`: hierarchical
-// radiosity, written as .vtp, JSON, PNG.
+// [--receiver-variation R] [--source-variation S] [--min-area A] [--rays N] [--threads N]
+// [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG.
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -28,7 +28,8 @@ struct SolveOptions {
     std::string output, stats, image, links;
     std::string visibility = "kd";
     double eps = SolverParams{}.eps;
-    double variation = SolverParams{}.variation;
+    double receiver_variation = SolverParams{}.receiver_variation;
+    double source_variation = SolverParams{}.source_variation;
     double min_area = SolverParams{}.min_area;
     int rays = SolverParams{}.rays;
     int threads = 0;
@@ -96,7 +97,8 @@ void run_solve(const SolveOptions& opt) {
     SolverParams params;
     params.visibility = *method;
     params.eps = opt.eps;
-    params.variation = opt.variation;
+    params.receiver_variation = opt.receiver_variation;
+    params.source_variation = opt.source_variation;
     params.min_area = opt.min_area;
     params.rays = opt.rays;
     params.threads = opt.threads;
@@ -158,10 +160,14 @@ void add_solve_command(CLI::App& app) {
                     "BF refinement threshold (relative to emitted power)")
         ->check(finite_number(false))
         ->capture_default_str();
-    sub->add_option("--variation", opt->variation,
-                    "Also refine while a link would change its receiver's radiosity by "
-                    "more than this fraction (0: off; e.g. 1e-3 for every element within "
-                    "about 1%, at many more elements)")
+    sub->add_option("--receiver-variation", opt->receiver_variation,
+                    "Also refine a link's receiver while the link's transport varies "
+                    "over it by more than this fraction of its radiosity (0: off)")
+        ->check(finite_number(true))
+        ->capture_default_str();
+    sub->add_option("--source-variation", opt->source_variation,
+                    "Also refine a link's source while its radiosity range could move "
+                    "the receiver's by more than this fraction (0: off)")
         ->check(finite_number(true))
         ->capture_default_str();
     sub->add_option("--min-area", opt->min_area,
