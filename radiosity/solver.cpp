@@ -335,13 +335,12 @@ bool Solver::refine_round() {
             if (d == kKeep) {
                 const double err = b_s * l.form_factor_max * seen * er.area;
                 if (err <= threshold) continue;
-                const bool recv = er.area >= es.area;
-                if (!splittable(recv ? er : es)) continue;
-                d = recv ? kRefineReceiver : kRefineSource;
+                d = er.area >= es.area ? kRefineReceiver : kRefineSource;
+                if (!splittable(d == kRefineReceiver ? er : es)) continue;
             }
-            const bool recv = d == kRefineReceiver;
             l.decision = d;
-            split[recv ? r : l.source].store(1, std::memory_order_relaxed);
+            split[d == kRefineReceiver ? r : l.source].store(1,
+                                                             std::memory_order_relaxed);
             any.store(true, std::memory_order_relaxed);
         }
     });
