@@ -12,14 +12,8 @@ foreach(source ${LCTS_TEST_SOURCES})
     LCTS_BINARY_DIR="${CMAKE_BINARY_DIR}")
   target_link_libraries(${name} PRIVATE radiosity_lib lcts GTest::gtest_main
     lcts_warnings lcts_flags)
-  # The long solver tests first, so that parallel CTest does not end waiting
-  # for one of them (CTest runs tests in descending COST).
-  set(cost 1)
-  if(name STREQUAL "radiosity_reference_test" OR name STREQUAL "radiosity_solver_test")
-    set(cost 100)
-  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES COST ${cost})
+    DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120)
 endforeach()
 
 # liblcts installed and used from another CMake project (not meaningful for the
