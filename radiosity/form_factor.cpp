@@ -65,9 +65,9 @@ double point_segment_distance(const Vec3d& x, const Vec3d& p, const Vec3d& q) {
     return (p + t * d - x).norm();
 }
 
-// Distance from x to the convex planar polygon `poly`.
-double point_polygon_distance(const Vec3d& x, std::span<const Vec3> poly) {
-    const Vec3d n = lcts::newell_normal(poly).normalized();
+// Distance from x to the convex planar polygon `poly` with unit normal `n`.
+double point_polygon_distance(const Vec3d& x, std::span<const Vec3> poly,
+                              const Vec3d& n) {
     const Vec3d p0 = poly[0].cast<double>();
     const double height = n.dot(x - p0);
     const Vec3d y = x - height * n;  // x projected onto the plane
@@ -102,11 +102,13 @@ double segment_distance(const Vec3d& p0, const Vec3d& p1, const Vec3d& q0,
 }  // namespace
 
 double polygon_distance(std::span<const Vec3> a, std::span<const Vec3> b) {
+    const Vec3d na = lcts::newell_normal(a).normalized();
+    const Vec3d nb = lcts::newell_normal(b).normalized();
     double best = std::numeric_limits<double>::infinity();
     for (const Vec3& v : a)
-        best = std::min(best, point_polygon_distance(v.cast<double>(), b));
+        best = std::min(best, point_polygon_distance(v.cast<double>(), b, nb));
     for (const Vec3& v : b)
-        best = std::min(best, point_polygon_distance(v.cast<double>(), a));
+        best = std::min(best, point_polygon_distance(v.cast<double>(), a, na));
     for (std::size_t i = 0; i < a.size(); ++i)
         for (std::size_t j = 0; j < b.size(); ++j)
             best = std::min(best, segment_distance(a[i].cast<double>(),
