@@ -14,8 +14,8 @@
 // by exact polygon overlap with its leaves and compared wall by wall. The
 // reference's own form factors are checked against an independent estimate: the
 // fraction of cosine-weighted hemisphere rays from each element that first hit the
-// front side of a patch. (A path tracer with next-event estimation, 40 000 paths per
-// element, agreed with the reference on 16 sampled elements within 0.3–2.7 %.)
+// front side of a patch. (A one-off path tracer with next-event estimation, not kept,
+// 40 000 paths per element, agreed with the reference on 16 elements within 0.3–2.7 %.)
 //
 // Measured: RMS per wall floor 1.8 %, ceiling 1.5 %, back 1.5 %, left 1.6 %, right
 // 1.2 % (wall means within 0.1–1.0 %), 22 071 leaves. At the default settings (BF

@@ -81,8 +81,8 @@ TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
 
 // The specification's furnace: every leaf within 0.5%, with the receiver
 // variation criterion (the receiver points' form-factor range; measured:
-// worst of 196 608 leaves 0.47%, at a corner, where the form-factor estimates
-// of a 0.008 × 0.016 leaf to the walls it is near sum to 0.991 instead of 1).
+// worst of 196 608 leaves 0.47%, a 0.008 × 0.016 leaf whose links'
+// form-factor estimates sum to 0.991 where 4096 points per link give 1.000).
 // The radiosity is uniform, so the source criterion has nothing to refine.
 TEST(RadiositySolver, FurnaceEveryLeafWithinHalfAPercent) {
     const float rho = 0.5f;
