@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
     if (presets != "default") ps.push_back(KdPreset::Paper);
     if (presets != "paper") ps.push_back(KdPreset::Default);
     for (KdPreset preset : ps) {
-        const std::string pname = preset == KdPreset::Paper ? "paper" : "default";
+        const std::string pname(name_in(kKdPresetNames, preset));
         std::map<std::string, std::vector<Run>> runs, runs_high;
         const bool high = pname == "paper" && res_high > 0;
         std::vector<std::uint32_t> leaves, objects;

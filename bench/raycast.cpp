@@ -292,7 +292,7 @@ int main(int argc, char** argv) {
         else if (a == "--segments")
             opt.segments = std::stoi(next());
         else if (a == "--preset")
-            opt.preset = next() == "paper" ? KdPreset::Paper : KdPreset::Default;
+            opt.preset = parse_in(kKdPresetNames, next()).value_or(KdPreset::Default);
         else if (a == "--threads") {
             opt.threads.clear();
             std::stringstream ss(next());
@@ -390,7 +390,7 @@ int main(int argc, char** argv) {
           "build):\n\n```\n"
        << command << "\n```\n\n"
        << "- CPU: " << cpu_line() << "\n"
-       << "- kd-tree preset: `" << (opt.preset == KdPreset::Paper ? "paper" : "default")
+       << "- kd-tree preset: `" << name_in(kKdPresetNames, opt.preset)
        << "`; Embree 3, RTC_BUILD_QUALITY_MEDIUM, robust flag, through "
           "`lcts::EmbreeScene`\n"
        << "- Best of " << opt.repeat << " runs per cell; rays generated beforehand; "

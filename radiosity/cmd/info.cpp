@@ -11,6 +11,7 @@
 #include "lcts/render/stats.h"
 #include "lcts/scene/load.h"
 #include "radiosity/cmd/commands.h"
+#include "radiosity/cmd/enum_option.h"
 
 namespace radiosity::cmd {
 namespace {
@@ -131,11 +132,8 @@ void add_info_command(CLI::App& app) {
         app.add_subcommand("info", "Print scene and kd-tree statistics of a scene file");
     sub->add_option("scene", opt->scene, "Scene file (.nff, .obj, .ply)")->required();
     sub->add_flag("--json", opt->json, "Print JSON instead of text");
-    const std::map<std::string, lcts::KdPreset> presets{
-        {"paper", lcts::KdPreset::Paper}, {"default", lcts::KdPreset::Default}};
-    sub->add_option("--kd-preset", opt->preset,
-                    "kd-tree builder preset: paper or default")
-        ->transform(CLI::CheckedTransformer(presets));
+    add_enum_option(sub, "--kd-preset", opt->preset, lcts::kKdPresetNames,
+                    "kd-tree builder preset");
     sub->callback([opt] { run_info(*opt); });
 }
 

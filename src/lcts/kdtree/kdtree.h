@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lcts/geometry/primitives.h"
+#include "lcts/util/enum_names.h"
 
 namespace lcts {
 
@@ -56,6 +57,11 @@ struct KdBuildParams {
 };
 
 enum class KdPreset { Paper, Default };
+/// The preset names of the command line and the stats.
+inline constexpr NameTable<KdPreset, 2> kKdPresetNames{{
+    {KdPreset::Paper, "paper"},
+    {KdPreset::Default, "default"},
+}};
 KdBuildParams params_for(KdPreset preset);
 
 /// Tree statistics, as printed by `radiosity info`.

@@ -15,17 +15,6 @@
 namespace lcts {
 namespace {
 
-constexpr std::array<std::pair<RenderMethod, std::string_view>, 8> kMethodNames{{
-    {RenderMethod::Hierarchical, "hierarchical"},
-    {RenderMethod::Rope, "rope"},
-    {RenderMethod::Brute, "brute"},
-    {RenderMethod::Embree, "embree"},
-    {RenderMethod::Slcts1D, "slcts-1d"},
-    {RenderMethod::Slcts2D, "slcts-2d"},
-    {RenderMethod::Hlcts1D, "hlcts-1d"},
-    {RenderMethod::Hlcts2D, "hlcts-2d"},
-}};
-
 // Per-ray kd-tree methods: one query per pixel.
 class HierarchicalTracer final : public BlockTracer {
   public:
@@ -90,15 +79,11 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 std::string_view method_name(RenderMethod method) {
-    for (const auto& [m, name] : kMethodNames)
-        if (m == method) return name;
-    return "unknown";
+    return name_in(kRenderMethodNames, method);
 }
 
 std::optional<RenderMethod> parse_render_method(std::string_view name) {
-    for (const auto& [m, n] : kMethodNames)
-        if (n == name) return m;
-    return std::nullopt;
+    return parse_in(kRenderMethodNames, name);
 }
 
 bool uses_kdtree(RenderMethod method) {

@@ -19,6 +19,7 @@
 #include "lcts/render/image.h"
 #include "lcts/scene/scene.h"
 #include "lcts/traverse/counters.h"
+#include "lcts/util/enum_names.h"
 #include "lcts/util/progress.h"
 #include "lcts/visibility/embree_scene.h"
 
@@ -38,8 +39,20 @@ enum class RenderMethod {
     Hlcts2D,  ///< "hlcts-2d"
 };
 
+/// The names of the methods on the command line and in stats.
+inline constexpr NameTable<RenderMethod, 8> kRenderMethodNames{{
+    {RenderMethod::Hierarchical, "hierarchical"},
+    {RenderMethod::Rope, "rope"},
+    {RenderMethod::Brute, "brute"},
+    {RenderMethod::Embree, "embree"},
+    {RenderMethod::Slcts1D, "slcts-1d"},
+    {RenderMethod::Slcts2D, "slcts-2d"},
+    {RenderMethod::Hlcts1D, "hlcts-1d"},
+    {RenderMethod::Hlcts2D, "hlcts-2d"},
+}};
+
 /// Lower-case name of a method as used on the command line and in stats
-/// ("hierarchical", "rope", "brute", "embree").
+/// ("hierarchical", "rope", "brute", "embree", "slcts-1d", ...).
 std::string_view method_name(RenderMethod method);
 /// The method named `name` (as method_name), or nullopt.
 std::optional<RenderMethod> parse_render_method(std::string_view name);

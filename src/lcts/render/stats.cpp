@@ -3,7 +3,7 @@
 namespace lcts {
 
 std::string kd_preset_name(KdPreset preset) {
-    return preset == KdPreset::Paper ? "paper" : "default";
+    return std::string(name_in(kKdPresetNames, preset));
 }
 
 nlohmann::json render_stats_json(const RenderStats& stats, const RenderRunInfo& info) {
