@@ -19,7 +19,7 @@
 #include "bench/discussion.h"
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
-#include "radiosity/output.h"
+#include "radiosity/stats_json.h"
 #include "radiosity/solver.h"
 
 namespace {

@@ -88,18 +88,6 @@ struct Element {
     std::span<const lcts::Vec3> corners() const { return {v.data(), count}; }
 };
 
-/// What a link's visibility answer was based on, as kd node and primitive
-/// ids (the oracle's own state is released during refinement).
-struct LinkDetail {
-    /// hlcts: the entries of the link's cut, in order: the kd node, and the
-    /// last leaf of a unified run of empty leaves (= the node otherwise).
-    std::vector<std::array<std::uint32_t, 2>> cut;
-    /// shaft: the candidate primitives, the blockers first, then the boundary
-    /// primitives (see lcts::ShaftCandidates).
-    std::vector<std::uint32_t> candidates;
-    std::size_t blockers = 0;  ///< how many of `candidates` are blockers
-};
-
 /// A link receiver ← source, stored with the receiver.
 struct Link {
     std::uint32_t source = 0;
@@ -107,11 +95,10 @@ struct Link {
     float visibility = 1.0f;       ///< oracle's visibility (unblocked share of F)
     float form_factor_min = 0.0f;  ///< least receiver-point form factor
     float form_factor_max = 0.0f;  ///< largest receiver-point form factor
-    std::uint8_t decision = 0;     ///< refinement scratch
-    lcts::OracleStatePtr state;    ///< oracle state (null after refinement ends)
-    /// With SolverParams::keep_link_details and the hlcts or shaft oracle;
-    /// null otherwise.
-    std::unique_ptr<const LinkDetail> detail;
+    /// What the oracle based its answer on (VisibilityOracle::describe), with
+    /// SolverParams::keep_link_details and an oracle that keeps per-link
+    /// state; null otherwise.
+    std::unique_ptr<const lcts::OracleDetail> detail;
 
     float transport() const { return form_factor * visibility; }
 };

@@ -21,7 +21,8 @@
 #include "lcts/scene/load.h"
 #include "lcts/visibility/hlcts_oracle.h"
 #include "lcts/visibility/shaft_oracle.h"
-#include "radiosity/output.h"
+#include "radiosity/leaf_mesh.h"
+#include "radiosity/vtp_writer.h"
 #include "radiosity_test_util.h"
 
 namespace radiosity {
@@ -101,7 +102,7 @@ TEST(LinkDetails, KeptOnlyWhenAskedAndTheSolutionDoesNotChange) {
                 ++total;
                 with += link.detail != nullptr;
                 if (m == VisibilityMethod::Hlcts && link.detail) {
-                    EXPECT_FALSE(link.detail->cut.empty()) << "a cut has an entry";
+                    EXPECT_FALSE(link.detail->cells.empty()) << "a cut has an entry";
                 }
             }
         EXPECT_EQ(with, total) << "every link has its details";
@@ -134,11 +135,17 @@ TEST(LinkDetails, MatchAFreshQueryAndMeetTheShaft) {
             for (const Link& l : sol.links[r]) {
                 ASSERT_NE(l.detail, nullptr);
                 const lcts::Aabb box = link_box(sol, r, l.source);
-                for (const auto& [node, last] : l.detail->cut) {
-                    ASSERT_LT(node, c.tree.nodes().size());
-                    ASSERT_LT(last, c.tree.nodes().size());
-                    EXPECT_TRUE(overlap(c.tree.cell(node), box, slack))
-                        << "link " << r << " <- " << l.source << ": node " << node;
+                EXPECT_TRUE(l.detail->primitives.empty());
+                for (const lcts::DetailCell& cell : l.detail->cells) {
+                    ASSERT_LT(cell.node, c.tree.nodes().size());
+                    ASSERT_LT(cell.last, c.tree.nodes().size());
+                    EXPECT_TRUE(overlap(c.tree.cell(cell.node), box, slack))
+                        << "link " << r << " <- " << l.source << ": node " << cell.node;
+                    lcts::Aabb expected = c.tree.cell(cell.node);
+                    if (cell.last != cell.node)
+                        expected.extend(c.tree.leaf_cell(cell.last));
+                    EXPECT_TRUE(cell.box.lo == expected.lo && cell.box.hi == expected.hi)
+                        << "node " << cell.node << ": the box is not the kd cell";
                 }
                 if (r >= sol.patches.size() || l.source >= sol.patches.size()) continue;
                 ++top;
@@ -146,11 +153,11 @@ TEST(LinkDetails, MatchAFreshQueryAndMeetTheShaft) {
                 const auto fresh = oracle.build(polygon(sol, r), polygon(sol, l.source),
                                                 nullptr, counters);
                 const auto entries = fresh->cut.entries();
-                ASSERT_EQ(entries.size(), l.detail->cut.size())
+                ASSERT_EQ(entries.size(), l.detail->cells.size())
                     << "link " << r << " <- " << l.source;
                 for (std::size_t i = 0; i < entries.size(); ++i) {
-                    EXPECT_EQ(entries[i].node, l.detail->cut[i][0]) << "entry " << i;
-                    EXPECT_EQ(entries[i].last, l.detail->cut[i][1]) << "entry " << i;
+                    EXPECT_EQ(entries[i].node, l.detail->cells[i].node) << "entry " << i;
+                    EXPECT_EQ(entries[i].last, l.detail->cells[i].last) << "entry " << i;
                 }
             }
         EXPECT_GT(top, 10u) << "too few links between patches to compare";
@@ -162,11 +169,20 @@ TEST(LinkDetails, MatchAFreshQueryAndMeetTheShaft) {
         for (std::uint32_t r = 0; r < sol.links.size(); ++r)
             for (const Link& l : sol.links[r]) {
                 ASSERT_NE(l.detail, nullptr);
-                const LinkDetail& d = *l.detail;
-                ASSERT_LE(d.blockers, d.candidates.size());
-                candidates += d.candidates.size();
+                const lcts::OracleDetail& d = *l.detail;
+                EXPECT_TRUE(d.cells.empty());
+                std::vector<std::uint32_t> ids;
+                std::size_t blockers = 0;
+                for (const lcts::DetailPrimitive& p : d.primitives) {
+                    ids.push_back(p.prim);
+                    if (p.role == lcts::DetailPrimitiveRole::Blocker) {
+                        EXPECT_EQ(blockers, ids.size() - 1) << "blockers come first";
+                        ++blockers;
+                    }
+                }
+                candidates += ids.size();
                 const lcts::Aabb box = link_box(sol, r, l.source);
-                for (std::uint32_t p : d.candidates) {
+                for (std::uint32_t p : ids) {
                     ASSERT_LT(p, c.scene.geometry.size());
                     EXPECT_TRUE(overlap(c.scene.geometry.bounds(p), box, slack))
                         << "link " << r << " <- " << l.source << ": primitive " << p;
@@ -179,8 +195,8 @@ TEST(LinkDetails, MatchAFreshQueryAndMeetTheShaft) {
                 std::vector<std::uint32_t> expected = fresh.blockers;
                 expected.insert(expected.end(), fresh.boundary.begin(),
                                 fresh.boundary.end());
-                EXPECT_EQ(d.candidates, expected) << "link " << r << " <- " << l.source;
-                EXPECT_EQ(d.blockers, fresh.blockers.size());
+                EXPECT_EQ(ids, expected) << "link " << r << " <- " << l.source;
+                EXPECT_EQ(blockers, fresh.blockers.size());
             }
         EXPECT_GT(top, 10u);
         EXPECT_GT(candidates, 0u) << "the blocks must be candidates of some links";
@@ -214,7 +230,7 @@ void expect_ranges(vtkPolyData* data, const Solution& sol, vtkIdType flat_size,
             const auto n = static_cast<vtkIdType>(count->GetComponent(l, 0));
             EXPECT_EQ(f, next) << "link " << l;
             EXPECT_EQ(static_cast<std::size_t>(n),
-                      hlcts ? link.detail->cut.size() : link.detail->candidates.size())
+                      hlcts ? link.detail->cells.size() : link.detail->primitives.size())
                 << "link " << l;
             next = f + n;
             ++l;
@@ -229,9 +245,7 @@ TEST(LinksFile, OracleArraysAreConsistent) {
     {
         const Solution sol = c.solve(VisibilityMethod::Hlcts, true);
         const fs::path path = temp_dir() / "hlcts.links.vtp";
-        write_links_vtp(path, sol, &c.tree);
-        EXPECT_THROW(write_links_vtp(temp_dir() / "no-tree.links.vtp", sol),
-                     std::invalid_argument);
+        write_links_vtp(path, sol);
         const auto data = read_vtp(path);
         ASSERT_EQ(data->GetNumberOfCells(), static_cast<vtkIdType>(sol.stats.links));
         EXPECT_EQ(method_of(data), "hlcts");

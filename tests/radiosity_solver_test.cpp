@@ -8,7 +8,8 @@
 #include <numbers>
 
 #include "lcts/scene/load.h"
-#include "radiosity/output.h"
+#include "radiosity/leaf_mesh.h"
+#include "radiosity/vtp_writer.h"
 #include "radiosity_test_util.h"
 
 namespace radiosity {

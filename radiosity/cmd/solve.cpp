@@ -2,9 +2,6 @@
 // [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
 // [--receiver-variation R] [--source-variation S] [--min-area A] [--rays N] [--threads N]
 // [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG.
-#include <tbb/global_control.h>
-
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,9 +13,15 @@
 #include "lcts/scene/error.h"
 #include "lcts/scene/load.h"
 #include "lcts/util/atomic_file.h"
+#include "lcts/util/threads.h"
+#include "lcts/util/timer.h"
 #include "radiosity/cmd/commands.h"
-#include "radiosity/output.h"
+#include "radiosity/cmd/enum_option.h"
+#include "radiosity/leaf_mesh.h"
+#include "radiosity/picture.h"
 #include "radiosity/solver.h"
+#include "radiosity/stats_json.h"
+#include "radiosity/vtp_writer.h"
 
 namespace radiosity::cmd {
 namespace {
@@ -26,22 +29,10 @@ namespace {
 struct SolveOptions {
     std::string scene = "scenes/cornell-box.obj";
     std::string output, stats, image, links;
-    std::string visibility = "kd";
-    double eps = SolverParams{}.eps;
-    double receiver_variation = SolverParams{}.receiver_variation;
-    double source_variation = SolverParams{}.source_variation;
-    double min_area = SolverParams{}.min_area;
-    int rays = SolverParams{}.rays;
-    int threads = 0;
     int resolution = 0;
     bool quiet = false;
+    SolverParams params;  ///< bound straight to the solver options
 };
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 std::filesystem::path or_default(const std::string& given, const std::string& stem,
                                  const char* ext) {
@@ -71,55 +62,38 @@ CLI::Validator finite_number(bool zero_allowed) {
 }
 
 void run_solve(const SolveOptions& opt) {
-    const auto t_start = Clock::now();
-    const std::optional<lcts::VisibilityMethod> method =
-        lcts::parse_method(opt.visibility);
-    if (!method)
-        throw CLI::ValidationError(
-            "--visibility",
-            "unknown method '" + opt.visibility + "' (kd, embree, rope, shaft, hlcts)");
+    const lcts::Stopwatch total;
     if (!std::filesystem::exists(opt.scene))
         throw lcts::InputError(
             opt.scene, 0,
             "scene file not found (the default scenes/cornell-box.obj is looked up "
             "relative to the current directory: run from the project root or give "
             "a scene path)");
-    std::optional<tbb::global_control> limit;
-    if (opt.threads > 0)
-        limit.emplace(tbb::global_control::max_allowed_parallelism, opt.threads);
-
     const lcts::Scene scene = lcts::load_scene(opt.scene);
     const std::string stem = std::filesystem::path(opt.scene).stem().string();
     const std::filesystem::path vtp = or_default(opt.output, stem, ".vtp");
     const std::filesystem::path json = or_default(opt.stats, stem, ".json");
     const std::filesystem::path png = or_default(opt.image, stem, ".png");
 
-    SolverParams params;
-    params.visibility = *method;
-    params.eps = opt.eps;
-    params.receiver_variation = opt.receiver_variation;
-    params.source_variation = opt.source_variation;
-    params.min_area = opt.min_area;
-    params.rays = opt.rays;
-    params.threads = opt.threads;
+    SolverParams params = opt.params;
     params.progress = !opt.quiet;
     params.keep_link_details = !opt.links.empty();
 
-    auto t0 = Clock::now();
+    lcts::Stopwatch clock;
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
-    const double tree_seconds = seconds_since(t0);
+    const double tree_seconds = clock.seconds();
     Solution sol = solve(scene, params, &tree);
     sol.stats.seconds_setup += tree_seconds;
 
-    t0 = Clock::now();
+    clock.restart();
     const LeafMesh mesh = build_leaf_mesh(sol);
     write_vtp(vtp, sol, mesh, scene.camera);
-    if (!opt.links.empty()) write_links_vtp(opt.links, sol, &tree);
+    if (!opt.links.empty()) write_links_vtp(opt.links, sol);
     const lcts::Image img = render_solution(scene, sol, mesh, tree, opt.resolution);
     write_png_atomically(png, img);
-    const double out_seconds = seconds_since(t0);
+    const double out_seconds = clock.seconds();
     const nlohmann::json stats =
-        stats_json(scene, sol, params, out_seconds, seconds_since(t_start));
+        stats_json(scene, sol, params, out_seconds, total.seconds());
     lcts::write_file_atomically(json, [&](const std::filesystem::path& tmp) {
         std::ofstream f(tmp);
         f << stats.dump(2) << '\n';
@@ -132,7 +106,7 @@ void run_solve(const SolveOptions& opt) {
         "visibility rays (%s), %.2f s\n",
         opt.scene.c_str(), st.leaves, st.links, st.refinement_rounds, st.iterations,
         static_cast<unsigned long long>(st.visibility.rays),
-        std::string(lcts::method_name(*method)).c_str(), seconds_since(t_start));
+        std::string(lcts::method_name(params.visibility)).c_str(), total.seconds());
     std::printf("wrote %s\nwrote %s\nwrote %s\n", vtp.string().c_str(),
                 json.string().c_str(), png.string().c_str());
     if (!opt.links.empty()) std::printf("wrote %s\n", opt.links.c_str());
@@ -153,37 +127,37 @@ void add_solve_command(CLI::App& app) {
         "--links", opt->links,
         "Also write the links as .vtp lines, with the hlcts cut cells or shaft "
         "candidates of each link");
-    sub->add_option("--visibility", opt->visibility,
-                    "Visibility oracle: kd, embree, rope, shaft or hlcts")
-        ->capture_default_str();
-    sub->add_option("--eps", opt->eps,
-                    "BF refinement threshold (relative to emitted power)")
+    SolverParams& p = opt->params;
+    add_enum_option(sub, "--visibility", p.visibility, lcts::kVisibilityMethodNames,
+                    "Visibility oracle");
+    sub->add_option("--eps", p.eps, "BF refinement threshold (relative to emitted power)")
         ->check(finite_number(false))
         ->capture_default_str();
-    sub->add_option("--receiver-variation", opt->receiver_variation,
+    sub->add_option("--receiver-variation", p.receiver_variation,
                     "Also refine a link's receiver while the link's transport varies "
                     "over it by more than this fraction of its radiosity (0: off)")
         ->check(finite_number(true))
         ->capture_default_str();
-    sub->add_option("--source-variation", opt->source_variation,
+    sub->add_option("--source-variation", p.source_variation,
                     "Also refine a link's source while its radiosity range could move "
                     "the receiver's by more than this fraction (0: off)")
         ->check(finite_number(true))
         ->capture_default_str();
-    sub->add_option("--min-area", opt->min_area,
+    sub->add_option("--min-area", p.min_area,
                     "Minimum element area relative to the scene's total area")
         ->check(finite_number(false))
         ->capture_default_str();
-    sub->add_option("--rays", opt->rays, "Visibility segments per link")
+    sub->add_option("--rays", p.rays, "Visibility segments per link")
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
-    sub->add_option("--threads", opt->threads, "Threads (0: all)")
+    sub->add_option("--threads", p.threads, "Threads (0: all)")
         ->check(CLI::Range(0, 1024));
     sub->add_option("--resolution", opt->resolution,
                     "Picture resolution (default: the scene camera's)")
         ->check(CLI::Range(1, 8192));
     sub->add_flag("-q,--quiet", opt->quiet, "No progress bars");
-    sub->callback([opt] { run_solve(*opt); });
+    sub->callback(
+        [opt] { lcts::with_threads(opt->params.threads, [&] { run_solve(*opt); }); });
 }
 
 }  // namespace radiosity::cmd

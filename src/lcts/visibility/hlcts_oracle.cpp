@@ -141,4 +141,23 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
     return answer;
 }
 
+std::optional<OracleDetail> HlctsOracle::describe(const OracleState* state) const {
+    const auto* h = dynamic_cast<const HlctsState*>(state);
+    if (h == nullptr) return std::nullopt;
+    OracleDetail d;
+    for (const LctsEntry& e : h->cut.entries()) {
+        DetailCell c;
+        c.node = e.node;
+        c.last = e.last;
+        c.box = m_tree->cell(e.node);
+        if (e.last != e.node) c.box.extend(m_tree->leaf_cell(e.last));
+        const KdNode& kd = m_tree->node(e.node);
+        c.kind = !kd.is_leaf()         ? DetailCellKind::Interior
+                 : kd.leaf_count() > 0 ? DetailCellKind::Leaf
+                                       : DetailCellKind::Empty;
+        d.cells.push_back(c);
+    }
+    return d;
+}
+
 }  // namespace lcts

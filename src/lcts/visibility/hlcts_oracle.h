@@ -62,6 +62,8 @@ class HlctsOracle final : public VisibilityOracle {
     /// sample segment traverses from the cut.
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
+    /// The cut's entries as cells, in cut order.
+    std::optional<OracleDetail> describe(const OracleState* state) const override;
 
     /// The HLCTS of a link (parent may be null), for tests and the viewer.
     std::shared_ptr<const HlctsState> build(const LinkPolygon& receiver,

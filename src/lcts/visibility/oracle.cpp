@@ -12,27 +12,11 @@
 namespace lcts {
 
 std::string_view method_name(VisibilityMethod method) {
-    switch (method) {
-        case VisibilityMethod::Kd:
-            return "kd";
-        case VisibilityMethod::Embree:
-            return "embree";
-        case VisibilityMethod::Rope:
-            return "rope";
-        case VisibilityMethod::Shaft:
-            return "shaft";
-        case VisibilityMethod::Hlcts:
-            return "hlcts";
-    }
-    return "unknown";
+    return name_in(kVisibilityMethodNames, method);
 }
 
 std::optional<VisibilityMethod> parse_method(std::string_view name) {
-    for (VisibilityMethod m :
-         {VisibilityMethod::Kd, VisibilityMethod::Embree, VisibilityMethod::Rope,
-          VisibilityMethod::Shaft, VisibilityMethod::Hlcts})
-        if (method_name(m) == name) return m;
-    return std::nullopt;
+    return parse_in(kVisibilityMethodNames, name);
 }
 
 std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method,

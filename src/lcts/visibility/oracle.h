@@ -19,6 +19,7 @@
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/traverse/counters.h"
 #include "lcts/traverse/traverse.h"
+#include "lcts/util/enum_names.h"
 
 namespace lcts {
 
@@ -30,6 +31,15 @@ enum class VisibilityMethod : std::uint8_t {
     Shaft,   ///< shaft culling: candidate lists from the kd-tree, culled per child
     Hlcts,   ///< traversal from the link's HLCTS, refined from the parent link's
 };
+
+/// The CLI and stats names of the methods.
+inline constexpr NameTable<VisibilityMethod, 5> kVisibilityMethodNames{{
+    {VisibilityMethod::Kd, "kd"},
+    {VisibilityMethod::Embree, "embree"},
+    {VisibilityMethod::Rope, "rope"},
+    {VisibilityMethod::Shaft, "shaft"},
+    {VisibilityMethod::Hlcts, "hlcts"},
+}};
 
 /// "kd", "embree", "rope", "shaft", "hlcts".
 std::string_view method_name(VisibilityMethod method);
@@ -103,14 +113,57 @@ struct OracleCounters {
     }
 };
 
-/// A visibility backend. query() is const and thread-safe; all per-call work
-/// is counted into the caller's `counters`.
+/// What a kd cell of an oracle detail holds.
+enum class DetailCellKind : std::uint8_t {
+    Interior = 0,  ///< an interior kd node (traversal continues below it)
+    Leaf = 1,      ///< a leaf with primitives
+    Empty = 2,     ///< an empty leaf, or a unified run of empty leaves
+};
+
+/// A kd cell an oracle based its answer on: `box` is the cell's box (a
+/// unified run of empty leaves spans its first and last leaf); `node` the kd
+/// node and `last` the run's last leaf (= node otherwise).
+struct DetailCell {
+    Aabb box;
+    std::uint32_t node = 0, last = 0;
+    DetailCellKind kind = DetailCellKind::Interior;
+};
+
+/// Why a primitive is in an oracle detail.
+enum class DetailPrimitiveRole : std::uint8_t {
+    Blocker = 0,   ///< meets the shaft's interior: tested against every segment
+    Boundary = 1,  ///< lies in a supporting plane of the shaft: tested near it only
+};
+
+struct DetailPrimitive {
+    std::uint32_t prim = kNoPrimitive;
+    DetailPrimitiveRole role = DetailPrimitiveRole::Blocker;
+};
+
+/// What an oracle based one link's answer on, in a form that needs no
+/// knowledge of the oracle: the kd cells its sample segments start from (an
+/// HLCTS cut, in cut order) or the primitives they are tested against (shaft
+/// candidates, blockers first). An oracle reports cells or primitives, never
+/// both (a link without candidates has neither).
+struct OracleDetail {
+    std::vector<DetailCell> cells;
+    std::vector<DetailPrimitive> primitives;
+};
+
+/// A visibility backend. query() and describe() are const and thread-safe; all
+/// per-call work is counted into the caller's `counters`.
 class VisibilityOracle {
   public:
     virtual ~VisibilityOracle() = default;
     virtual VisibilityMethod method() const = 0;
     virtual VisibilityAnswer query(const VisibilityQuery& query,
                                    OracleCounters& counters) const = 0;
+    /// The detail behind `state`, a state this oracle returned; nullopt for
+    /// backends without per-link state and for a null or foreign state.
+    virtual std::optional<OracleDetail> describe(const OracleState* state) const {
+        (void)state;
+        return std::nullopt;
+    }
 };
 
 /// Builds the backend `method` over `geometry`. `tree` is the kd-tree over the

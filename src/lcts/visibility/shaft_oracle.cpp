@@ -287,4 +287,15 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
     return answer;
 }
 
+std::optional<OracleDetail> ShaftOracle::describe(const OracleState* state) const {
+    const auto* s = dynamic_cast<const ShaftCandidates*>(state);
+    if (s == nullptr) return std::nullopt;
+    OracleDetail d;
+    for (std::uint32_t p : s->blockers)
+        d.primitives.push_back({p, DetailPrimitiveRole::Blocker});
+    for (std::uint32_t p : s->boundary)
+        d.primitives.push_back({p, DetailPrimitiveRole::Boundary});
+    return d;
+}
+
 }  // namespace lcts

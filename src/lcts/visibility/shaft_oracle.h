@@ -44,6 +44,8 @@ class ShaftOracle final : public VisibilityOracle {
     /// against the candidates. The state holds the candidate lists.
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
+    /// The candidates as primitives: the blockers, then the boundary ones.
+    std::optional<OracleDetail> describe(const OracleState* state) const override;
 
     /// The candidate lists of a link (no parent), for tests and the viewer.
     ShaftCandidates candidates(const LinkPolygon& receiver, const LinkPolygon& source,

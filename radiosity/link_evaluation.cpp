@@ -1,0 +1,97 @@
+#include "radiosity/link_evaluation.h"
+
+#include <algorithm>
+
+#include "lcts/util/timer.h"
+#include "radiosity/elements.h"
+#include "radiosity/form_factor.h"
+
+namespace radiosity {
+
+LinkEvaluator::LinkEvaluator(const Solution& sol, const SolverParams& params,
+                             const lcts::VisibilityOracle& oracle, double min_area,
+                             double plane_tol)
+    : m_sol(sol),
+      m_params(params),
+      m_oracle(oracle),
+      m_min_area(min_area),
+      m_plane_tol(plane_tol) {}
+
+bool LinkEvaluator::faces(const InputPatch& recv, const InputPatch& src) const {
+    auto any_in_front = [&](const InputPatch& plane, const InputPatch& pts) {
+        for (int i = 0; i < pts.count; ++i)
+            if (plane.normal.dot(pts.v[i] - plane.v[0]) > m_plane_tol) return true;
+        return false;
+    };
+    return any_in_front(recv, src) && any_in_front(src, recv);
+}
+
+EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
+                                      const lcts::OracleState* parent) {
+    const Element& er = m_sol.elements[r];
+    const Element& es = m_sol.elements[s];
+    const InputPatch& pr = m_sol.patches[er.patch];
+    const InputPatch& ps = m_sol.patches[es.patch];
+    const std::uint64_t seed = mix_keys(er.key, es.key);
+    EvaluatedLink out;
+    Link& link = out.link;
+    link.source = s;
+    // Near pairs (closer than √2 times the receiver's diameter: twice the side
+    // of a square; e.g. elements sharing an edge, or a small receiver beside a
+    // large source): the point form factor varies fast over the receiver (it
+    // falls to 0 along a shared edge line), so use 16x the receiver points.
+    int points = m_params.ff_points;
+    double diameter2 = 0.0;
+    for (int i = 0; i < er.count; ++i)
+        for (int j = i + 1; j < er.count; ++j)
+            diameter2 = std::max<double>(diameter2, (er.v[i] - er.v[j]).squaredNorm());
+    const double gap = polygon_distance(er.corners(), es.corners());
+    if (gap * gap < 2.0 * diameter2) points *= 16;
+    const FormFactorEstimate ff =
+        element_form_factor(er.corners(), pr.normal, es.corners(), ps.normal, points,
+                            seed ^ 0x9b05688c2b3e6c1full);
+    link.form_factor = static_cast<float>(ff.mean);
+    link.form_factor_min = static_cast<float>(ff.min);
+    link.form_factor_max = static_cast<float>(ff.max);
+    if (!(link.form_factor > 0.0f)) {
+        link.form_factor = 0.0f;
+        return out;
+    }
+    lcts::VisibilityQuery q;
+    q.receiver = {er.corners(), pr.prim};
+    q.source = {es.corners(), ps.prim};
+    q.samples = m_params.rays;
+    q.seed = seed;
+    q.parent = parent;
+    // Only a link that can still be refined needs its oracle state (the BF
+    // rule subdivides the larger element, and only above the minimum area).
+    const bool refinable = std::max(er.area, es.area) > m_min_area;
+    q.want_state = refinable || m_params.keep_link_details;
+    const lcts::Stopwatch clock;
+    lcts::VisibilityAnswer a = m_oracle.query(q, m_counters.local());
+    m_vis_seconds.local() += clock.seconds();
+    link.visibility = a.visibility;
+    if (m_params.keep_link_details) {
+        std::optional<lcts::OracleDetail> d = m_oracle.describe(a.state.get());
+        if (d) link.detail = std::make_unique<const lcts::OracleDetail>(std::move(*d));
+    }
+    // A link whose samples are all blocked is refined rarely (see
+    // Refinement::round); its children start afresh rather than it holding
+    // state.
+    if (refinable && link.visibility > 0.0f) out.state = std::move(a.state);
+    return out;
+}
+
+lcts::OracleCounters LinkEvaluator::counters() {
+    lcts::OracleCounters sum;
+    m_counters.combine_each([&](const lcts::OracleCounters& c) { sum += c; });
+    return sum;
+}
+
+double LinkEvaluator::visibility_seconds() {
+    double sum = 0.0;
+    m_vis_seconds.combine_each([&](double s) { sum += s; });
+    return sum;
+}
+
+}  // namespace radiosity

@@ -1,0 +1,57 @@
+#pragma once
+// Evaluating one link receiver ← source: its unoccluded form factor (contour
+// formula at stratified receiver points) times the visibility oracle's answer.
+
+#include <tbb/combinable.h>
+
+#include <cstdint>
+
+#include "lcts/visibility/oracle.h"
+#include "radiosity/solver.h"
+
+namespace radiosity {
+
+/// A link with the oracle state its refinement may start from (null when the
+/// link can never be refined or all its samples were blocked).
+struct EvaluatedLink {
+    Link link;
+    lcts::OracleStatePtr state;
+};
+
+/// Evaluates links between elements of one solution; thread-safe.
+class LinkEvaluator {
+  public:
+    /// `sol`, `params` and `oracle` must outlive the evaluator. Elements of at
+    /// most `min_area` (absolute) are never subdivided, so their links keep no
+    /// oracle state; `plane_tol` (scene units) decides which side of a plane a
+    /// vertex lies on.
+    LinkEvaluator(const Solution& sol, const SolverParams& params,
+                  const lcts::VisibilityOracle& oracle, double min_area,
+                  double plane_tol);
+
+    /// True when energy can flow between the two patches: some source vertex
+    /// lies in front of the receiver's plane and some receiver vertex in front
+    /// of the source's.
+    bool faces(const InputPatch& receiver, const InputPatch& source) const;
+
+    /// Link r ← s (element ids); `parent` is the state of the link it was
+    /// refined from (null for a top-level link). form_factor 0 when no energy
+    /// flows.
+    EvaluatedLink evaluate(std::uint32_t r, std::uint32_t s,
+                           const lcts::OracleState* parent);
+
+    /// The oracle's work so far, summed over threads.
+    lcts::OracleCounters counters();
+    /// Seconds spent in the oracle so far, summed over threads.
+    double visibility_seconds();
+
+  private:
+    const Solution& m_sol;
+    const SolverParams& m_params;
+    const lcts::VisibilityOracle& m_oracle;
+    double m_min_area, m_plane_tol;
+    tbb::combinable<lcts::OracleCounters> m_counters;
+    tbb::combinable<double> m_vis_seconds;
+};
+
+}  // namespace radiosity

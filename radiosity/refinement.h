@@ -1,0 +1,49 @@
+#pragma once
+// Link refinement (Hanrahan, Salzman & Aupperle 1991 §5): top-level links
+// between every pair of facing patches, then rounds that split a link at its
+// receiver or its source while its error estimate exceeds the thresholds of
+// SolverParams (BF, receiver and source variation).
+
+#include <cstdint>
+#include <vector>
+
+#include "radiosity/link_evaluation.h"
+#include "radiosity/solver.h"
+
+namespace radiosity {
+
+/// Refines the links of one solution. Holds, beside each link of
+/// `sol.links`, the oracle state its children may start from; the states of
+/// links kept through a round are released, which bounds the states held to
+/// the links made in one round.
+class Refinement {
+  public:
+    /// `power` is the total emitted power (Σ max_rgb(E)·A), `min_area` the
+    /// absolute minimum element area, `floor` the radiosity below which
+    /// relative criteria stop. All references must outlive the refinement.
+    Refinement(Solution& sol, const SolverParams& params, LinkEvaluator& evaluator,
+               double power, double min_area, double floor);
+
+    /// Links every patch to every patch it faces (in parallel).
+    void link_patches();
+    /// One refinement round; false when no link needed refining.
+    bool round();
+    /// Refinement is over: drops links that carry nothing (kept so far to be
+    /// refined) and releases every oracle state.
+    void finish();
+
+  private:
+    enum Decision : std::uint8_t { kKeep = 0, kRefineSource = 1, kRefineReceiver = 2 };
+
+    // Per receiver element, the decision for each of its links.
+    std::vector<std::vector<std::uint8_t>> decide(bool& any,
+                                                  std::vector<std::uint8_t>& split) const;
+
+    Solution& m_sol;
+    const SolverParams& m_params;
+    LinkEvaluator& m_evaluator;
+    double m_power, m_min_area, m_floor;
+    std::vector<std::vector<lcts::OracleStatePtr>> m_states;  // parallel to sol.links
+};
+
+}  // namespace radiosity

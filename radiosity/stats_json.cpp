@@ -1,0 +1,76 @@
+#include "radiosity/stats_json.h"
+
+#include <fstream>
+#include <string>
+
+namespace radiosity {
+
+using lcts::Vec3;
+
+double peak_memory_mb() {
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+    }
+    return 0.0;
+}
+
+nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
+                          const SolverParams& params, double seconds_output,
+                          double seconds_total) {
+    const SolveStats& st = sol.stats;
+    nlohmann::json j;
+    j["scene"] = scene.source;
+    j["elements"] = st.leaves;
+    j["elements_total"] = st.elements;
+    j["links"] = st.links;
+    j["links_per_element"] =
+        st.leaves > 0 ? static_cast<double>(st.links) / static_cast<double>(st.leaves)
+                      : 0.0;
+    j["refinement_rounds"] = st.refinement_rounds;
+    j["iterations"] = st.iterations;
+    j["final_change"] = st.final_change;
+    j["visibility_rays"] = st.visibility.rays;
+    j["seconds"] = {{"setup", st.seconds_setup},
+                    {"refine", st.seconds_refine},
+                    {"visibility", st.seconds_visibility},
+                    {"solve", st.seconds_solve},
+                    {"output", seconds_output},
+                    {"total", seconds_total}};
+    j["visibility"] = {{"method", std::string(lcts::method_name(params.visibility))},
+                       {"links", st.visibility.links},
+                       {"rays", st.visibility.rays},
+                       {"traversal_steps", st.visibility.traversal_steps},
+                       {"intersections", st.visibility.intersections},
+                       {"links_without_rays", st.visibility.links_without_rays},
+                       {"boundary_rays", st.visibility.boundary_rays},
+                       {"construction_steps", st.visibility.construction_steps},
+                       {"state_entries", st.visibility.state_entries},
+                       {"state_bytes", st.visibility.state_bytes}};
+    j["energy"] = {
+        {"emitted", st.emitted}, {"absorbed", st.absorbed}, {"escaped", st.escaped}};
+    j["peak_memory_mb"] = peak_memory_mb();
+    j["threads"] = st.threads;
+    j["eps"] = params.eps;
+    j["receiver_variation"] = params.receiver_variation;
+    j["source_variation"] = params.source_variation;
+    j["min_area"] = params.min_area;
+    j["tolerance"] = params.tolerance;
+    j["rays_per_link"] = params.rays;
+    j["form_factor_points"] = params.ff_points;
+    nlohmann::json patches = nlohmann::json::array();
+    for (std::uint32_t p = 0; p < sol.patches.size(); ++p) {
+        const InputPatch& ip = sol.patches[p];
+        const Vec3& b = sol.elements[p].radiosity;
+        patches.push_back({{"id", p},
+                           {"primitive", ip.prim},
+                           {"material", scene.materials[ip.material].name},
+                           {"area", ip.area},
+                           {"radiosity_avg", {b.x(), b.y(), b.z()}}});
+    }
+    j["patches"] = std::move(patches);
+    return j;
+}
+
+}  // namespace radiosity

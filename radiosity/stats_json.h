@@ -1,0 +1,20 @@
+#pragma once
+// The statistics JSON of a solve (keys documented in the README).
+
+#include <nlohmann/json.hpp>
+
+#include "lcts/scene/scene.h"
+#include "radiosity/solver.h"
+
+namespace radiosity {
+
+/// The statistics of a solve. `seconds_output` and `seconds_total` are
+/// measured by the caller.
+nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
+                          const SolverParams& params, double seconds_output,
+                          double seconds_total);
+
+/// Peak resident memory of this process in MB (VmHWM), 0 when unknown.
+double peak_memory_mb();
+
+}  // namespace radiosity
