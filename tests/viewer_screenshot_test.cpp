@@ -36,10 +36,11 @@
 #include <stb/stb_image.h>
 #pragma GCC diagnostic pop
 
-#include "../viewer/convex_hull.h"
-#include "../viewer/link_selection.h"
+#include "viewer/convex_hull.h"
+#include "viewer/link_selection.h"
 #include "lcts/scene/load.h"
-#include "radiosity/output.h"
+#include "radiosity/leaf_mesh.h"
+#include "radiosity/vtp_writer.h"
 #include "radiosity/solver.h"
 
 namespace fs = std::filesystem;

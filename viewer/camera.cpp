@@ -1,34 +1,19 @@
-#include "camera.h"
+#include "viewer/camera.h"
 
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
 #include <stdexcept>
-#include <vector>
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 
+#include "radiosity/camera_text.h"
+#include "radiosity/file_schema.h"
+
 namespace lcts::view {
 namespace {
 
-/// Checks that a spec describes a usable camera; returns an empty string or
-/// the problem.
-std::string camera_problem(const CameraSpec& c) {
-    double d[3], cr[3];
-    for (int a = 0; a < 3; ++a) d[a] = c.at[a] - c.from[a];
-    cr[0] = d[1] * c.up[2] - d[2] * c.up[1];
-    cr[1] = d[2] * c.up[0] - d[0] * c.up[2];
-    cr[2] = d[0] * c.up[1] - d[1] * c.up[0];
-    const double dl = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    const double ul =
-        std::sqrt(c.up[0] * c.up[0] + c.up[1] * c.up[1] + c.up[2] * c.up[2]);
-    const double cl = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    if (!(dl > 0.0)) return "'from' and 'at' are the same point";
-    if (!(cl > 1e-9 * dl * ul)) return "'up' is zero or parallel to the view direction";
-    if (!(c.fov_degrees > 0.0 && c.fov_degrees < 180.0))
-        return "field of view must be in (0, 180) degrees";
-    return {};
+CameraSpec spec_of(const radiosity::CameraValues& v) {
+    return {v.from, v.at, v.up, v.angle};
 }
 
 }  // namespace
@@ -43,50 +28,24 @@ CameraSpec cornell_camera() {
 }
 
 CameraSpec parse_camera(const std::string& text) {
-    std::vector<double> v;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        char* end = nullptr;
-        const double x = std::strtod(item.c_str(), &end);
-        if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(x))
-            throw std::invalid_argument("'" + item + "' is not a number");
-        v.push_back(x);
-    }
-    if (v.size() != 10)
-        throw std::invalid_argument(
-            "expected 10 comma-separated numbers "
-            "(from xyz, at xyz, up xyz, fov) or 'scene', got " +
-            std::to_string(v.size()));
-    CameraSpec c;
-    for (int a = 0; a < 3; ++a) {
-        c.from[a] = v[a];
-        c.at[a] = v[3 + a];
-        c.up[a] = v[6 + a];
-    }
-    c.fov_degrees = v[9];
-    if (const std::string p = camera_problem(c); !p.empty())
-        throw std::invalid_argument(p);
-    return c;
+    radiosity::CameraValues v;
+    if (const std::string problem = radiosity::parse_camera_text(text, v);
+        !problem.empty())
+        throw std::invalid_argument(problem);
+    return spec_of(v);
 }
 
 std::optional<CameraSpec> camera_from_field_data(vtkPolyData* data) {
-    vtkDataArray* a = data->GetFieldData()->GetArray("camera");
+    vtkDataArray* a = data->GetFieldData()->GetArray(radiosity::schema::kCamera);
     if (a == nullptr || a->GetNumberOfComponents() * a->GetNumberOfTuples() != 10)
         return std::nullopt;
     double v[10];
     for (int i = 0; i < 10; ++i)
         v[i] = a->GetComponent(i / a->GetNumberOfComponents(),
                                i % a->GetNumberOfComponents());
-    CameraSpec c;
-    for (int k = 0; k < 3; ++k) {
-        c.from[k] = v[k];
-        c.at[k] = v[3 + k];
-        c.up[k] = v[6 + k];
-    }
-    c.fov_degrees = v[9];
-    if (!camera_problem(c).empty()) return std::nullopt;
-    return c;
+    const radiosity::CameraValues c = radiosity::camera_from_values(v);
+    if (!radiosity::camera_problem(c).empty()) return std::nullopt;
+    return spec_of(c);
 }
 
 std::optional<CameraSpec> scene_camera(vtkPolyData* data) {

@@ -1,4 +1,4 @@
-#include "input.h"
+#include "viewer/input.h"
 
 #include <algorithm>
 #include <cctype>
@@ -27,9 +27,12 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
-#include "link_selection.h"
+#include "radiosity/file_schema.h"
+#include "viewer/link_selection.h"
 
 namespace lcts::view {
+
+namespace schema = radiosity::schema;
 namespace {
 
 std::mutex g_messages_mutex;
@@ -206,7 +209,7 @@ vtkDataArray* cell_array(const std::filesystem::path& file, vtkPolyData* data,
 /// Throws when field data `element_parent`, if present, is not a forest of
 /// integer element ids that covers every element a link names.
 void check_hierarchy(const std::filesystem::path& file, vtkPolyData* data) {
-    vtkDataArray* a = data->GetFieldData()->GetArray("element_parent");
+    vtkDataArray* a = data->GetFieldData()->GetArray(schema::kElementParent);
     if (a == nullptr) return;
     const std::string name = "field-data array 'element_parent'";
     if (a->GetNumberOfComponents() != 1 || a->GetNumberOfTuples() == 0)
@@ -224,7 +227,7 @@ void check_hierarchy(const std::filesystem::path& file, vtkPolyData* data) {
         !problem.empty())
         throw ViewerInputError(file, name + ": " + problem);
     const auto n = static_cast<double>(a->GetNumberOfTuples());
-    for (const char* end : {"source_element", "receiver_element"}) {
+    for (const char* end : {schema::kSourceElement, schema::kReceiverElement}) {
         vtkDataArray* ids = data->GetCellData()->GetArray(end);
         for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
             const double id = ids->GetComponent(l, 0);
@@ -260,12 +263,13 @@ std::vector<std::string> take_vtk_errors() {
 
 vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
     vtkSmartPointer<vtkPolyData> data = read_any(file, false);
-    cell_array(file, data, "radiosity", 3, true);
-    for (const char* name : {"level", "patch_id", "primitive_id", "element_id"})
+    cell_array(file, data, schema::kRadiosity, 3, true);
+    for (const char* name :
+         {schema::kLevel, schema::kPatchId, schema::kPrimitiveId, schema::kElementId})
         cell_array(file, data, name, 1, false);
-    for (const char* name : {"emission", "reflectance"})
+    for (const char* name : {schema::kEmission, schema::kReflectance})
         cell_array(file, data, name, 3, false);
-    if (vtkDataArray* p = data->GetPointData()->GetArray("radiosity")) {
+    if (vtkDataArray* p = data->GetPointData()->GetArray(schema::kRadiosity)) {
         if (p->GetNumberOfComponents() != 3 ||
             p->GetNumberOfTuples() != data->GetNumberOfPoints())
             throw ViewerInputError(
@@ -277,7 +281,7 @@ vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
 }
 
 std::vector<long long> element_parents(vtkPolyData* links) {
-    vtkDataArray* a = links->GetFieldData()->GetArray("element_parent");
+    vtkDataArray* a = links->GetFieldData()->GetArray(schema::kElementParent);
     std::vector<long long> parent;
     if (a == nullptr) return parent;
     parent.reserve(static_cast<std::size_t>(a->GetNumberOfTuples()));
@@ -288,9 +292,9 @@ std::vector<long long> element_parents(vtkPolyData* links) {
 
 void check_links_match(const std::filesystem::path& links_file, vtkPolyData* links,
                        vtkPolyData* solution) {
-    vtkDataArray* parent = links->GetFieldData()->GetArray("element_parent");
+    vtkDataArray* parent = links->GetFieldData()->GetArray(schema::kElementParent);
     if (parent == nullptr) return;
-    vtkDataArray* ids = solution->GetCellData()->GetArray("element_id");
+    vtkDataArray* ids = solution->GetCellData()->GetArray(schema::kElementId);
     for (vtkIdType c = 0; c < solution->GetNumberOfCells(); ++c) {
         const double id = ids ? ids->GetComponent(c, 0) : static_cast<double>(c);
         if (!(id >= 0 && id < static_cast<double>(parent->GetNumberOfTuples())))
@@ -305,19 +309,20 @@ void check_links_match(const std::filesystem::path& links_file, vtkPolyData* lin
 
 vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file) {
     vtkSmartPointer<vtkPolyData> data = read_any(file, true);
-    for (const char* name : {"form_factor", "source_element", "receiver_element"})
+    for (const char* name :
+         {schema::kFormFactor, schema::kSourceElement, schema::kReceiverElement})
         cell_array(file, data, name, 1, true);
-    cell_array(file, data, "visibility", 1, false);
+    cell_array(file, data, schema::kVisibility, 1, false);
     check_hierarchy(file, data);
-    vtkDataArray* first = cell_array(file, data, "oracle_first", 1, false);
-    vtkDataArray* count = cell_array(file, data, "oracle_count", 1, false);
+    vtkDataArray* first = cell_array(file, data, schema::kDetailFirst, 1, false);
+    vtkDataArray* count = cell_array(file, data, schema::kDetailCount, 1, false);
     if ((first == nullptr) != (count == nullptr))
         throw ViewerInputError(file, "has only one of 'oracle_first' and 'oracle_count'");
     if (first == nullptr) return data;
     // The ranges must lie in the one flat array of the oracle
     vtkFieldData* fd = data->GetFieldData();
-    vtkDataArray* cells = fd->GetArray("hlcts_cells");
-    vtkDataArray* candidates = fd->GetArray("shaft_candidates");
+    vtkDataArray* cells = fd->GetArray(schema::kDetailCellBoxes);
+    vtkDataArray* candidates = fd->GetArray(schema::kDetailPrimitives);
     if ((cells == nullptr) == (candidates == nullptr))
         throw ViewerInputError(file,
                                "'oracle_first' needs exactly one of the field-data "
@@ -327,7 +332,7 @@ vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file) {
         throw ViewerInputError(file, std::string("field-data array '") + flat->GetName() +
                                          "' must have " +
                                          (cells ? "6 components" : "1 component"));
-    for (const char* name : {"hlcts_kind", "shaft_boundary"}) {
+    for (const char* name : {schema::kDetailCellKinds, schema::kDetailPrimitiveRoles}) {
         vtkDataArray* a = fd->GetArray(name);
         if (a && (a->GetNumberOfComponents() != 1 ||
                   a->GetNumberOfTuples() != flat->GetNumberOfTuples()))

@@ -17,9 +17,9 @@
 #include <vtkWindowToImageFilter.h>
 #include <CLI/CLI.hpp>
 
-#include "camera.h"
-#include "input.h"
-#include "solution_view.h"
+#include "viewer/camera.h"
+#include "viewer/input.h"
+#include "viewer/solution_view.h"
 
 namespace {
 

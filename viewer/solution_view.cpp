@@ -1,4 +1,4 @@
-#include "solution_view.h"
+#include "viewer/solution_view.h"
 
 #include <algorithm>
 #include <cmath>
@@ -25,10 +25,13 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkVariant.h>
 
-#include "convex_hull.h"
-#include "input.h"
+#include "radiosity/file_schema.h"
+#include "viewer/convex_hull.h"
+#include "viewer/input.h"
 
 namespace lcts::view {
+
+namespace schema = radiosity::schema;
 namespace {
 
 constexpr const char* k_help =
@@ -124,16 +127,16 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     vtkMapper::SetResolveCoincidentTopologyToPolygonOffset();
 
     // Index elements and links
-    vtkDataArray* ids = m_solution->GetCellData()->GetArray("element_id");
+    vtkDataArray* ids = m_solution->GetCellData()->GetArray(schema::kElementId);
     for (vtkIdType c = 0; c < m_solution->GetNumberOfCells(); ++c)
         m_cell_of_element[ids ? static_cast<long long>(ids->GetComponent(c, 0)) : c] = c;
-    if (vtkDataArray* prims = m_solution->GetCellData()->GetArray("primitive_id"))
+    if (vtkDataArray* prims = m_solution->GetCellData()->GetArray(schema::kPrimitiveId))
         for (vtkIdType c = 0; c < m_solution->GetNumberOfCells(); ++c)
             m_cells_of_primitive[static_cast<long long>(prims->GetComponent(c, 0))]
                 .push_back(c);
     if (m_links) {
-        vtkDataArray* src = m_links->GetCellData()->GetArray("source_element");
-        vtkDataArray* rcv = m_links->GetCellData()->GetArray("receiver_element");
+        vtkDataArray* src = m_links->GetCellData()->GetArray(schema::kSourceElement);
+        vtkDataArray* rcv = m_links->GetCellData()->GetArray(schema::kReceiverElement);
         std::vector<long long> sources, receivers;
         for (vtkIdType l = 0; l < m_links->GetNumberOfCells(); ++l) {
             sources.push_back(static_cast<long long>(src->GetComponent(l, 0)));
@@ -164,8 +167,8 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_links_lut->SetHueRange(0.66, 0.0);
     if (m_links) {
         vtkNew<vtkFloatArray> fv;
-        vtkDataArray* ff = m_links->GetCellData()->GetArray("form_factor");
-        vtkDataArray* vis = m_links->GetCellData()->GetArray("visibility");
+        vtkDataArray* ff = m_links->GetCellData()->GetArray(schema::kFormFactor);
+        vtkDataArray* vis = m_links->GetCellData()->GetArray(schema::kVisibility);
         fv->SetNumberOfTuples(m_links->GetNumberOfCells());
         for (vtkIdType l = 0; l < m_links->GetNumberOfCells(); ++l)
             fv->SetValue(l, static_cast<float>(ff->GetComponent(l, 0) *
@@ -262,7 +265,7 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
     m_picker->AddPickList(m_ancestor_links_actor);
 
     if (m_options.colour == ColourMode::level &&
-        !m_solution->GetCellData()->GetArray("level")) {
+        !m_solution->GetCellData()->GetArray(schema::kLevel)) {
         m_message = "no 'level' array: colouring by radiosity";
         m_options.colour = ColourMode::radiosity;
     }
@@ -272,8 +275,8 @@ SolutionView::SolutionView(vtkSmartPointer<vtkPolyData> solution,
 }
 
 void SolutionView::update_colours() {
-    vtkDataArray* cell_rad = m_solution->GetCellData()->GetArray("radiosity");
-    vtkDataArray* point_rad = m_solution->GetPointData()->GetArray("radiosity");
+    vtkDataArray* cell_rad = m_solution->GetCellData()->GetArray(schema::kRadiosity);
+    vtkDataArray* point_rad = m_solution->GetPointData()->GetArray(schema::kRadiosity);
     const bool per_point = m_options.gouraud && point_rad != nullptr;
     vtkDataArray* rad = per_point ? point_rad : cell_rad;
     m_display->GetPointData()->Initialize();
@@ -295,7 +298,7 @@ void SolutionView::update_colours() {
             break;
         }
         case ColourMode::level: {
-            vtkDataArray* level = m_solution->GetCellData()->GetArray("level");
+            vtkDataArray* level = m_solution->GetCellData()->GetArray(schema::kLevel);
             m_display->GetCellData()->SetScalars(level);
             m_surface_mapper->SetScalarModeToUseCellData();
             double r[2];
@@ -346,8 +349,8 @@ void SolutionView::update_colours() {
 }
 
 void SolutionView::update_status() {
-    const bool per_point =
-        m_options.gouraud && m_solution->GetPointData()->GetArray("radiosity") != nullptr;
+    const bool per_point = m_options.gouraud && m_solution->GetPointData()->GetArray(
+                                                    schema::kRadiosity) != nullptr;
     // Which links a picked element shows
     const char* shown = !m_links                        ? ""
                         : !m_link_index.has_hierarchy() ? " (picks: own, no hierarchy)"
@@ -388,7 +391,7 @@ void SolutionView::reset_camera() {
 }
 
 long long SolutionView::element_of_cell(vtkIdType cell) const {
-    vtkDataArray* ids = m_solution->GetCellData()->GetArray("element_id");
+    vtkDataArray* ids = m_solution->GetCellData()->GetArray(schema::kElementId);
     return ids ? static_cast<long long>(ids->GetComponent(cell, 0)) : cell;
 }
 
@@ -439,8 +442,8 @@ vtkSmartPointer<vtkPolyData> SolutionView::link_lines(
     vtkNew<vtkCellArray> lines;
     vtkNew<vtkFloatArray> fv;
     fv->SetName("ff_vis");
-    vtkDataArray* ff = m_links->GetCellData()->GetArray("form_factor");
-    vtkDataArray* vis = m_links->GetCellData()->GetArray("visibility");
+    vtkDataArray* ff = m_links->GetCellData()->GetArray(schema::kFormFactor);
+    vtkDataArray* vis = m_links->GetCellData()->GetArray(schema::kVisibility);
     vtkNew<vtkIdList> ids;
     for (const vtkIdType l : links) {
         m_links->GetCellPoints(l, ids);
@@ -494,18 +497,18 @@ bool SolutionView::select_element(long long element_id) {
 
     vtkCellData* cd = m_solution->GetCellData();
     double b[3];
-    cd->GetArray("radiosity")->GetTuple(cell, b);
+    cd->GetArray(schema::kRadiosity)->GetTuple(cell, b);
     char line[512];
     int n = std::snprintf(line, sizeof line, "element %lld", element_id);
-    if (vtkDataArray* p = cd->GetArray("patch_id"))
+    if (vtkDataArray* p = cd->GetArray(schema::kPatchId))
         n += std::snprintf(line + n, sizeof line - n, "  patch %lld",
                            static_cast<long long>(p->GetComponent(cell, 0)));
-    if (vtkDataArray* l = cd->GetArray("level"))
+    if (vtkDataArray* l = cd->GetArray(schema::kLevel))
         n += std::snprintf(line + n, sizeof line - n, "  level %lld",
                            static_cast<long long>(l->GetComponent(cell, 0)));
     n += std::snprintf(line + n, sizeof line - n, "\nB = (%.4g, %.4g, %.4g)", b[0], b[1],
                        b[2]);
-    if (vtkDataArray* e = cd->GetArray("emission")) {
+    if (vtkDataArray* e = cd->GetArray(schema::kEmission)) {
         double em[3];
         e->GetTuple(cell, em);
         if (em[0] > 0 || em[1] > 0 || em[2] > 0)
@@ -521,10 +524,10 @@ bool SolutionView::select_element(long long element_id) {
 bool SolutionView::select_link(long long link) {
     if (!m_links || link < 0 || link >= m_links->GetNumberOfCells()) return false;
     vtkCellData* cd = m_links->GetCellData();
-    const auto src =
-        static_cast<long long>(cd->GetArray("source_element")->GetComponent(link, 0));
-    const auto rcv =
-        static_cast<long long>(cd->GetArray("receiver_element")->GetComponent(link, 0));
+    const auto src = static_cast<long long>(
+        cd->GetArray(schema::kSourceElement)->GetComponent(link, 0));
+    const auto rcv = static_cast<long long>(
+        cd->GetArray(schema::kReceiverElement)->GetComponent(link, 0));
     // A link not among the shown ones shows its receiver's links instead
     auto shown = [&](const std::vector<vtkIdType>& v) {
         return std::find(v.begin(), v.end(), link) != v.end();
@@ -542,8 +545,8 @@ bool SolutionView::select_link(long long link) {
     // or repeated 4th corner meaning a triangle).
     std::vector<std::vector<Point3>> polygons;
     std::vector<Point3> pts;
-    for (const auto& [e, array] :
-         {std::pair{src, "source_polygon"}, std::pair{rcv, "receiver_polygon"}}) {
+    for (const auto& [e, array] : {std::pair{src, schema::kSourcePolygon},
+                                   std::pair{rcv, schema::kReceiverPolygon}}) {
         std::vector<Point3> poly;
         if (const auto it = m_cell_of_element.find(e); it != m_cell_of_element.end()) {
             poly = cell_polygon(it->second);
@@ -580,8 +583,8 @@ bool SolutionView::select_link(long long link) {
     vtkPolyDataMapper::SafeDownCast(m_shaft->GetMapper())->SetInputData(shaft);
     m_shaft->SetVisibility(!faces.empty());
 
-    const double ff = cd->GetArray("form_factor")->GetComponent(link, 0);
-    vtkDataArray* vis = cd->GetArray("visibility");
+    const double ff = cd->GetArray(schema::kFormFactor)->GetComponent(link, 0);
+    vtkDataArray* vis = cd->GetArray(schema::kVisibility);
     char line[512];
     std::snprintf(
         line, sizeof line,
@@ -630,26 +633,27 @@ void SolutionView::hide_oracle_detail() {
 std::string SolutionView::show_oracle_detail(vtkIdType link) {
     hide_oracle_detail();
     vtkStringArray* method = vtkStringArray::SafeDownCast(
-        m_links->GetFieldData()->GetAbstractArray("visibility_method"));
+        m_links->GetFieldData()->GetAbstractArray(schema::kVisibilityMethod));
     const std::string name =
         method && method->GetNumberOfValues() > 0 ? method->GetValue(0) : "";
-    vtkDataArray* first = m_links->GetCellData()->GetArray("oracle_first");
-    vtkDataArray* count = m_links->GetCellData()->GetArray("oracle_count");
+    vtkDataArray* first = m_links->GetCellData()->GetArray(schema::kDetailFirst);
+    vtkDataArray* count = m_links->GetCellData()->GetArray(schema::kDetailCount);
     if (first == nullptr) {
         if (name.empty()) return "";
         return "visibility: " + name + " (no per-link details)";
     }
     const auto f = static_cast<vtkIdType>(first->GetComponent(link, 0));
     const auto n = static_cast<vtkIdType>(count->GetComponent(link, 0));
-    if (m_links->GetFieldData()->GetArray("hlcts_cells")) return show_cut_cells(f, n);
+    if (m_links->GetFieldData()->GetArray(schema::kDetailCellBoxes))
+        return show_cut_cells(f, n);
     return show_candidates(f, n);
 }
 
 std::string SolutionView::show_cut_cells(vtkIdType first, vtkIdType count) {
     // One wireframe box (12 edges) per cut entry, coloured by its kind
     vtkFieldData* fd = m_links->GetFieldData();
-    vtkDataArray* boxes = fd->GetArray("hlcts_cells");
-    vtkDataArray* kinds = fd->GetArray("hlcts_kind");
+    vtkDataArray* boxes = fd->GetArray(schema::kDetailCellBoxes);
+    vtkDataArray* kinds = fd->GetArray(schema::kDetailCellKinds);
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> lines;
     auto colours = colour_array();
@@ -692,8 +696,8 @@ std::string SolutionView::show_cut_cells(vtkIdType first, vtkIdType count) {
 std::string SolutionView::show_candidates(vtkIdType first, vtkIdType count) {
     // The leaf elements of every candidate primitive, tinted
     vtkFieldData* fd = m_links->GetFieldData();
-    vtkDataArray* prims = fd->GetArray("shaft_candidates");
-    vtkDataArray* boundary = fd->GetArray("shaft_boundary");
+    vtkDataArray* prims = fd->GetArray(schema::kDetailPrimitives);
+    vtkDataArray* boundary = fd->GetArray(schema::kDetailPrimitiveRoles);
     vtkNew<vtkCellArray> polys;
     vtkNew<vtkIdList> ids;
     auto colours = colour_array();
@@ -770,7 +774,7 @@ bool SolutionView::handle_key(char key, const std::string& sym) {
             break;
         case 'g':
             m_options.gouraud = !m_options.gouraud;
-            if (!m_solution->GetPointData()->GetArray("radiosity"))
+            if (!m_solution->GetPointData()->GetArray(schema::kRadiosity))
                 m_message = "no point-data 'radiosity': flat shading only";
             break;
         case 'c':
@@ -779,7 +783,7 @@ bool SolutionView::handle_key(char key, const std::string& sym) {
                 : m_options.colour == ColourMode::level   ? ColourMode::luminance
                                                           : ColourMode::radiosity;
             if (m_options.colour == ColourMode::level &&
-                !m_solution->GetCellData()->GetArray("level")) {
+                !m_solution->GetCellData()->GetArray(schema::kLevel)) {
                 m_options.colour = ColourMode::luminance;
                 m_message = "no 'level' array";
             }

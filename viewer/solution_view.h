@@ -21,10 +21,10 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 
-#include "camera.h"
-#include "convex_hull.h"
-#include "link_selection.h"
-#include "tone_map.h"
+#include "viewer/camera.h"
+#include "viewer/convex_hull.h"
+#include "viewer/link_selection.h"
+#include "viewer/tone_map.h"
 
 namespace lcts::view {
 

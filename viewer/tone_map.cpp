@@ -1,4 +1,4 @@
-#include "tone_map.h"
+#include "viewer/tone_map.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,12 @@
 #include <vtkNew.h>
 #include <vtkPoints.h>
 
+#include "radiosity/exposure.h"
+#include "radiosity/file_schema.h"
+
 namespace lcts::view {
+
+namespace schema = radiosity::schema;
 
 std::array<unsigned char, 3> tone_map(const double rgb[3], const ToneMap& map) {
     std::array<unsigned char, 3> out{};
@@ -71,8 +76,8 @@ double polygon_area(vtkPolyData* data, vtkIdType cell, vtkIdList* ids) {
 }  // namespace
 
 double auto_exposure(vtkPolyData* solution) {
-    vtkDataArray* radiosity = solution->GetCellData()->GetArray("radiosity");
-    vtkDataArray* emission = solution->GetCellData()->GetArray("emission");
+    vtkDataArray* radiosity = solution->GetCellData()->GetArray(schema::kRadiosity);
+    vtkDataArray* emission = solution->GetCellData()->GetArray(schema::kEmission);
     std::vector<std::pair<double, double>> lum_area;  // (luminance, area)
     vtkNew<vtkIdList> ids;
     double v[3];
@@ -88,18 +93,7 @@ double auto_exposure(vtkPolyData* solution) {
                 lum_area.emplace_back(l, polygon_area(solution, c, ids));
         }
     }
-    std::sort(lum_area.begin(), lum_area.end());
-    double total = 0.0;
-    for (const auto& la : lum_area) total += la.second;
-    double acc = 0.0, l95 = lum_area.empty() ? 0.0 : lum_area.back().first;
-    for (const auto& la : lum_area) {
-        acc += la.second;
-        if (acc >= 0.95 * total) {
-            l95 = la.first;
-            break;
-        }
-    }
-    return l95 > 0.0 ? 0.9 / l95 : 1.0;
+    return radiosity::auto_exposure(std::move(lum_area));
 }
 
 }  // namespace lcts::view

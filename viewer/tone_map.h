@@ -8,6 +8,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "radiosity/exposure.h"
+
 namespace lcts::view {
 
 /// Display transform: byte = 255 · clamp((exposure · value)^(1/gamma), 0, 1).
@@ -18,7 +20,7 @@ struct ToneMap {
 
 /// Rec. 709 luminance of a linear RGB triple.
 inline double luminance(const double rgb[3]) {
-    return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+    return radiosity::luminance(rgb[0], rgb[1], rgb[2]);
 }
 
 /// One RGB triple through `map`, rounded; negative values count as 0 and a
@@ -30,10 +32,10 @@ std::array<unsigned char, 3> tone_map(const double rgb[3], const ToneMap& map);
 vtkSmartPointer<vtkUnsignedCharArray> tone_map_array(vtkDataArray* rgb,
                                                      const ToneMap& map);
 
-/// An exposure for the solution's cell-data `radiosity`: the area-weighted
-/// 95th percentile of the luminance of non-emitting cells (cells whose
-/// `emission` is zero; all cells when there is no `emission` array) maps to
-/// 0.9. Returns 1 when every such cell is black.
+/// The exposure of radiosity/exposure.h (the one `radiosity solve --image`
+/// uses) for the solution's cell-data `radiosity`: non-emitting cells (whose
+/// `emission` is zero; all cells when there is no `emission` array or every
+/// cell emits) weighted by area.
 double auto_exposure(vtkPolyData* solution);
 
 /// Per-tuple luminance of a 3-component array, as a new array named "luminance".

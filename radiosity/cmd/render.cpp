@@ -4,9 +4,6 @@
 // [--compare] [--verify]`: ray casting (hidden-surface removal); the LCTS methods
 // slcts-1d, slcts-2d, hlcts-1d and hlcts-2d add alpha, gamma, lcts_built,
 // lcts_seconds and mismatches to the stats.
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -29,8 +26,11 @@
 #include "lcts/scene/load.h"
 #include "lcts/util/atomic_file.h"
 #include "lcts/util/progress.h"
+#include "lcts/util/threads.h"
 #include "lcts/visibility/embree_scene.h"
+#include "radiosity/camera_text.h"
 #include "radiosity/cmd/commands.h"
+#include "radiosity/cmd/enum_option.h"
 
 namespace radiosity::cmd {
 namespace {
@@ -69,46 +69,20 @@ lcts::LctsScheme scheme_of(lcts::RenderMethod m) {
     }
 }
 
-// "fx,fy,fz,ax,ay,az,ux,uy,uz,fov": from, at, up and the NFF angle in degrees.
+// The camera of --camera (radiosity/camera_text.h), or nullopt with `error`.
 std::optional<lcts::Camera> parse_camera(const std::string& text, std::string& error) {
-    std::vector<float> v;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        try {
-            std::size_t used = 0;
-            const float f = std::stof(item, &used);
-            if (used != item.size() || !std::isfinite(f)) throw std::invalid_argument("");
-            v.push_back(f);
-        } catch (const std::exception&) {
-            error = "'" + item + "' is not a finite number";
-            return std::nullopt;
-        }
-    }
-    if (v.size() != 10) {
-        error =
-            "expected 10 comma-separated numbers (from x,y,z, at x,y,z, up x,y,z, "
-            "angle in degrees), got " +
-            std::to_string(v.size());
-        return std::nullopt;
-    }
+    CameraValues v;
+    error = parse_camera_text(text, v);
+    if (!error.empty()) return std::nullopt;
+    auto vec = [](const std::array<double, 3>& a) {
+        return lcts::Vec3(static_cast<float>(a[0]), static_cast<float>(a[1]),
+                          static_cast<float>(a[2]));
+    };
     lcts::Camera cam;
-    cam.from = lcts::Vec3(v[0], v[1], v[2]);
-    cam.at = lcts::Vec3(v[3], v[4], v[5]);
-    cam.up = lcts::Vec3(v[6], v[7], v[8]);
-    cam.angle = v[9];
-    if (cam.from == cam.at) {
-        error = "from and at are the same point";
-        return std::nullopt;
-    }
-    if ((cam.at - cam.from).cross(cam.up).squaredNorm() == 0.0f) {
-        error = "up is parallel to the viewing direction";
-        return std::nullopt;
-    }
-    if (!(cam.angle > 0.0f && cam.angle < 180.0f)) {
-        error = "angle must be in (0, 180) degrees";
-        return std::nullopt;
-    }
+    cam.from = vec(v.from);
+    cam.at = vec(v.at);
+    cam.up = vec(v.up);
+    cam.angle = static_cast<float>(v.angle);
     return cam;
 }
 
@@ -126,10 +100,7 @@ void run_render(const RenderOptions& opt) {
         camera = parse_camera(opt.camera, error);
         if (!camera) throw CLI::ValidationError("--camera", error);
     }
-    std::optional<tbb::global_control> threads_limit;
-    if (opt.threads > 0)
-        threads_limit.emplace(tbb::global_control::max_allowed_parallelism, opt.threads);
-    const int threads = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
+    const int threads = lcts::current_threads();
 
     const lcts::Scene scene = lcts::load_scene(opt.scene);
     if (!camera) camera = scene.camera;
@@ -254,19 +225,8 @@ void add_render_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "render", "Ray-cast a scene (hidden-surface removal) to a PNG image");
     sub->add_option("scene", opt->scene, "Scene file (.nff, .obj, .ply)")->required();
-    const std::map<std::string, lcts::RenderMethod> methods{
-        {"hierarchical", lcts::RenderMethod::Hierarchical},
-        {"rope", lcts::RenderMethod::Rope},
-        {"brute", lcts::RenderMethod::Brute},
-        {"embree", lcts::RenderMethod::Embree},
-        {"slcts-1d", lcts::RenderMethod::Slcts1D},
-        {"slcts-2d", lcts::RenderMethod::Slcts2D},
-        {"hlcts-1d", lcts::RenderMethod::Hlcts1D},
-        {"hlcts-2d", lcts::RenderMethod::Hlcts2D}};
-    sub->add_option("--method", opt->method,
-                    "Closest-hit method: hierarchical (default), rope, brute, embree, "
-                    "slcts-1d, slcts-2d, hlcts-1d, hlcts-2d")
-        ->transform(CLI::CheckedTransformer(methods));
+    add_enum_option(sub, "--method", opt->method, lcts::kRenderMethodNames,
+                    "Closest-hit method");
     sub->add_option("--resolution", opt->resolution,
                     "Image edge in pixels (default: the scene camera's)")
         ->check(CLI::Range(1, 16384));
@@ -283,11 +243,8 @@ void add_render_command(CLI::App& app) {
                 return parse_camera(text, error) ? std::string() : error;
             },
             "CAMERA", "camera"));
-    const std::map<std::string, lcts::KdPreset> presets{
-        {"paper", lcts::KdPreset::Paper}, {"default", lcts::KdPreset::Default}};
-    sub->add_option("--kd-preset", opt->preset,
-                    "kd-tree builder preset: paper or default")
-        ->transform(CLI::CheckedTransformer(presets));
+    add_enum_option(sub, "--kd-preset", opt->preset, lcts::kKdPresetNames,
+                    "kd-tree builder preset");
     sub->add_flag("-q,--quiet", opt->quiet, "No progress bar");
     sub->add_option("--window", opt->window,
                     "LCTS methods: SLCTS window edge N (N×1 / N×N pixels), HLCTS "
@@ -300,7 +257,7 @@ void add_render_command(CLI::App& app) {
     sub->add_flag(
         "--verify", opt->verify,
         "LCTS methods: trace every pixel hierarchically too, report mismatches");
-    sub->callback([opt] { run_render(*opt); });
+    sub->callback([opt] { lcts::with_threads(opt->threads, [&] { run_render(*opt); }); });
 }
 
 }  // namespace radiosity::cmd
