@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
 #include "lcts/traverse/traverse.h"
@@ -82,7 +83,7 @@ Vec3 sample_point(const Geometry& g, std::uint32_t p, std::mt19937_64& rng) {
     } else {
         const auto pv = g.polygon_vertices(p);
         v.assign(pv.begin(), pv.end());
-        tris = EmbreeScene::triangulate(v, g.polygon(p).axis_u, g.polygon(p).axis_v);
+        tris = lcts::triangulate_polygon(v, g.polygon(p).axis_u, g.polygon(p).axis_v);
     }
     std::vector<double> area;
     for (const auto& t : tris)

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/scene/error.h"
-#include "lcts/visibility/embree_scene.h"
 
 namespace radiosity {
 namespace {
@@ -52,19 +52,6 @@ void add_piece(std::vector<InputPatch>& out, const InputPatch& proto,
 
 }  // namespace
 
-bool is_convex(std::span<const Vec3> verts, const Vec3d& normal) {
-    const std::size_t n = verts.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3d a = verts[i].cast<double>();
-        const Vec3d b = verts[(i + 1) % n].cast<double>();
-        const Vec3d c = verts[(i + 2) % n].cast<double>();
-        const Vec3d e0 = b - a, e1 = c - b;
-        if (e0.cross(e1).dot(normal) < -1e-9 * e0.norm() * e1.norm() * normal.norm())
-            return false;
-    }
-    return true;
-}
-
 std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
     std::vector<InputPatch> out;
     const lcts::Geometry& g = scene.geometry;
@@ -88,7 +75,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
         const Vec3d normal = lcts::newell_normal(v);
         if (n == 3) {
             add_piece(out, proto, {v[0], v[1], v[2]});
-        } else if (is_convex(v, normal)) {
+        } else if (lcts::is_convex_polygon(v, normal, 1e-9)) {
             // Strip of quads taken from both ends of the loop (convex pieces).
             std::size_t l = 0, r = n - 1;
             while (r - l >= 3) {
@@ -99,8 +86,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
             if (r - l == 2) add_piece(out, proto, {v[l], v[l + 1], v[r]});
         } else {
             const lcts::Polygon& poly = g.polygon(prim);
-            for (const auto& t :
-                 lcts::EmbreeScene::triangulate(v, poly.axis_u, poly.axis_v))
+            for (const auto& t : lcts::triangulate_polygon(v, poly.axis_u, poly.axis_v))
                 add_piece(out, proto, {v[t[0]], v[t[1]], v[t[2]]});
         }
     }

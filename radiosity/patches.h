@@ -34,7 +34,4 @@ struct InputPatch {
 /// emission is negative or not finite.
 std::vector<InputPatch> make_patches(const lcts::Scene& scene);
 
-/// True when the planar polygon is convex (collinear vertices allowed).
-bool is_convex(std::span<const lcts::Vec3> verts, const lcts::Vec3d& normal);
-
 }  // namespace radiosity

@@ -32,6 +32,7 @@
 #include <random>
 #include <sstream>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/geometry/primitives.h"
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
@@ -481,7 +482,7 @@ TEST(Embree, EarClippingCoversConcavePolygonsExactly) {
         Geometry g;
         const std::uint32_t id = g.add_polygon(star);
         const Polygon& poly = g.polygon(id);
-        const auto tris = EmbreeScene::triangulate(star, poly.axis_u, poly.axis_v);
+        const auto tris = lcts::triangulate_polygon(star, poly.axis_u, poly.axis_v);
         ASSERT_EQ(tris.size(), static_cast<std::size_t>(n - 2)) << "trial " << trial;
         const double area = shoelace(star, poly.axis_u, poly.axis_v);
         double sum = 0;
@@ -601,8 +602,8 @@ void check_scene(const std::filesystem::path& file, int res, int n_segments) {
             v.assign(pv.begin(), pv.end());
         }
         const Polygon* poly = g.type(p) == PrimType::Triangle ? nullptr : &g.polygon(p);
-        const auto tris =
-            EmbreeScene::triangulate(v, poly ? poly->axis_u : 0, poly ? poly->axis_v : 1);
+        const auto tris = lcts::triangulate_polygon(v, poly ? poly->axis_u : 0,
+                                                    poly ? poly->axis_v : 1);
         const auto& t = tris.empty() ? std::array<std::uint32_t, 3>{0, 1, 2}
                                      : tris[rng() % tris.size()];
         float a = u(rng), b = u(rng);
@@ -666,7 +667,7 @@ TEST(Embree, GearsPolygonsTriangulateToTheirArea) {
         if (g.type(p) != PrimType::Polygon) continue;
         const Polygon& poly = g.polygon(p);
         const auto v = g.polygon_vertices(p);
-        const auto tris = EmbreeScene::triangulate(v, poly.axis_u, poly.axis_v);
+        const auto tris = lcts::triangulate_polygon(v, poly.axis_u, poly.axis_v);
         const double area = std::abs(shoelace(v, poly.axis_u, poly.axis_v));
         double sum = 0;
         for (const auto& t : tris) {

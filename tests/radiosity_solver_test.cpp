@@ -7,6 +7,7 @@
 #include <iterator>
 #include <numbers>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/scene/load.h"
 #include "radiosity/leaf_mesh.h"
 #include "radiosity/vtp_writer.h"
@@ -277,8 +278,8 @@ TEST(RadiositySolver, ConcaveAndConvexPolygonsBecomeConvexPatches) {
     double area[2] = {0, 0};
     for (const InputPatch& p : patches) {
         area[p.prim] += p.area;
-        EXPECT_TRUE(is_convex(std::span<const Vec3>(p.v.data(), p.count),
-                              p.normal.cast<double>()));
+        EXPECT_TRUE(lcts::is_convex_polygon(std::span<const Vec3>(p.v.data(), p.count),
+                                            p.normal.cast<double>(), 1e-9));
         EXPECT_GT(p.normal.z(), 0.99f);
     }
     EXPECT_NEAR(area[0], 3.0, 1e-5);

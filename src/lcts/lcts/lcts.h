@@ -163,8 +163,4 @@ Hit closest_hit_slcts(const KdTree& tree, const Ray& ray, const Lcts& cut,
                       TraversalCounters& counters, bool use_termination = true,
                       LctsOutcome* outcome = nullptr);
 
-/// True for convex primitives (spheres, triangles, convex polygons and
-/// patches): termination-object candidates (§4.3.2 condition 2).
-bool is_convex_primitive(const Geometry& geometry, std::uint32_t prim);
-
 }  // namespace lcts

@@ -2,12 +2,14 @@
 
 #include <embree3/rtcore.h>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+
+#include "lcts/geometry/polygon.h"
+#include "lcts/util/timer.h"
 
 namespace lcts {
 namespace {
@@ -78,9 +80,29 @@ void clear_hit(RTCHit& hit) {
     hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-        .count();
+// Lanes 0..15 of `packet` from rays[first ...] (lanes past the end inactive);
+// valid[j] is -1 for an active lane with a non-empty segment, else 0.
+void fill_packet(std::span<const Ray> rays, std::size_t first, RTCRay16& packet,
+                 int valid[16]) {
+    const std::size_t count = std::min<std::size_t>(16, rays.size() - first);
+    for (std::size_t j = 0; j < 16; ++j) {
+        RTCRay r;
+        const bool active = j < count;
+        fill_ray(active ? rays[first + j] : Ray{}, static_cast<unsigned>(first + j), r);
+        valid[j] = active && r.tnear <= r.tfar ? -1 : 0;
+        packet.org_x[j] = r.org_x;
+        packet.org_y[j] = r.org_y;
+        packet.org_z[j] = r.org_z;
+        packet.tnear[j] = r.tnear;
+        packet.dir_x[j] = r.dir_x;
+        packet.dir_y[j] = r.dir_y;
+        packet.dir_z[j] = r.dir_z;
+        packet.time[j] = 0.0f;
+        packet.tfar[j] = r.tfar;
+        packet.mask[j] = r.mask;
+        packet.id[j] = r.id;
+        packet.flags[j] = 0;
+    }
 }
 
 }  // namespace
@@ -187,66 +209,9 @@ struct EmbreeScene::Impl {
     }
 };
 
-std::vector<std::array<std::uint32_t, 3>> EmbreeScene::triangulate(
-    std::span<const Vec3> verts, int axis_u, int axis_v) {
-    std::vector<std::array<std::uint32_t, 3>> out;
-    const std::size_t n = verts.size();
-    if (n < 3) return out;
-    std::vector<Eigen::Vector2d> p(n);
-    for (std::size_t i = 0; i < n; ++i)
-        p[i] = Eigen::Vector2d(verts[i][axis_u], verts[i][axis_v]);
-    // Orientation of the loop (shoelace), so that "convex" means cross > 0.
-    double area2 = 0.0;
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++)
-        area2 += p[j].x() * p[i].y() - p[i].x() * p[j].y();
-    const double orient = area2 >= 0.0 ? 1.0 : -1.0;
-    auto cross = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-        return orient * ((p[b].x() - p[a].x()) * (p[c].y() - p[b].y()) -
-                         (p[b].y() - p[a].y()) * (p[c].x() - p[b].x()));
-    };
-    auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-        if (cross(a, b, c) > 0.0) out.push_back({a, b, c});
-    };
-    // Closed test: q inside or on the boundary of the convex triangle (a, b, c).
-    auto inside = [&](std::uint32_t q, std::uint32_t a, std::uint32_t b,
-                      std::uint32_t c) {
-        return cross(a, b, q) >= 0.0 && cross(b, c, q) >= 0.0 && cross(c, a, q) >= 0.0;
-    };
-
-    std::vector<std::uint32_t> ring(n);
-    for (std::uint32_t i = 0; i < n; ++i) ring[i] = i;
-    std::size_t k = 0;       // where the ear search continues
-    std::size_t misses = 0;  // vertices tested since the last ear
-    while (ring.size() > 3) {
-        const std::size_t m = ring.size();
-        k %= m;
-        const std::uint32_t a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
-        bool ear = cross(a, b, c) > 0.0;
-        // An ear holds no other vertex of the remaining loop; only reflex or flat
-        // vertices can lie inside, but testing all is simple and n is small.
-        for (std::size_t j = 0; ear && j < m; ++j) {
-            const std::uint32_t q = ring[j];
-            if (q == a || q == b || q == c) continue;
-            if (p[q] == p[a] || p[q] == p[b] || p[q] == p[c]) continue;
-            if (inside(q, a, b, c)) ear = false;
-        }
-        if (!ear && ++misses <= m) {
-            ++k;
-            continue;
-        }
-        // An ear, or no ear left (rounding or degenerate input): clip anyway so
-        // that the loop always terminates; flat ears are dropped by emit().
-        emit(a, b, c);
-        ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(k));
-        misses = 0;
-    }
-    emit(ring[0], ring[1], ring[2]);
-    return out;
-}
-
 EmbreeScene::EmbreeScene(const Geometry& geometry)
     : m_geometry(&geometry), m_impl(std::make_unique<Impl>()) {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch setup;
     RTCDevice device = shared_device();
     m_impl->device = device;
     RTCScene scene = rtcNewScene(device);
@@ -276,7 +241,7 @@ EmbreeScene::EmbreeScene(const Geometry& geometry)
                 const std::span<const Vec3> v = geometry.polygon_vertices(prim);
                 const auto base = static_cast<std::uint32_t>(vertices.size());
                 vertices.insert(vertices.end(), v.begin(), v.end());
-                for (const auto& tri : triangulate(v, poly.axis_u, poly.axis_v)) {
+                for (const auto& tri : triangulate_polygon(v, poly.axis_u, poly.axis_v)) {
                     indices.push_back({base + tri[0], base + tri[1], base + tri[2]});
                     m_tri_prim.push_back(prim);
                 }
@@ -322,12 +287,12 @@ EmbreeScene::EmbreeScene(const Geometry& geometry)
         rtcReleaseGeometry(geom);
     }
     check_device(device, "scene setup");
-    m_setup_seconds = seconds_since(start);
+    m_setup_seconds = setup.seconds();
 
     // Build the BVH.
-    const auto commit_start = std::chrono::steady_clock::now();
+    const Stopwatch commit;
     rtcCommitScene(scene);
-    m_commit_seconds = seconds_since(commit_start);
+    m_commit_seconds = commit.seconds();
     check_device(device, "rtcCommitScene");
 }
 
@@ -388,24 +353,8 @@ void EmbreeScene::closest_hits(std::span<const Ray> rays, std::span<Hit> hits,
                 alignas(64) RTCRayHit16 rh;
                 alignas(64) int valid[16];
                 const std::size_t count = std::min<std::size_t>(16, n - first);
+                fill_packet(rays, first, rh.ray, valid);
                 for (std::size_t j = 0; j < 16; ++j) {
-                    RTCRay r;
-                    const bool active = j < count;
-                    fill_ray(active ? rays[first + j] : Ray{},
-                             static_cast<unsigned>(first + j), r);
-                    valid[j] = active && r.tnear <= r.tfar ? -1 : 0;
-                    rh.ray.org_x[j] = r.org_x;
-                    rh.ray.org_y[j] = r.org_y;
-                    rh.ray.org_z[j] = r.org_z;
-                    rh.ray.tnear[j] = r.tnear;
-                    rh.ray.dir_x[j] = r.dir_x;
-                    rh.ray.dir_y[j] = r.dir_y;
-                    rh.ray.dir_z[j] = r.dir_z;
-                    rh.ray.time[j] = 0.0f;
-                    rh.ray.tfar[j] = r.tfar;
-                    rh.ray.mask[j] = r.mask;
-                    rh.ray.id[j] = r.id;
-                    rh.ray.flags[j] = 0;
                     rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
                     rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
                     rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
@@ -456,25 +405,7 @@ void EmbreeScene::occluded(std::span<const Ray> rays, std::span<std::uint8_t> oc
                 alignas(64) RTCRay16 rp;
                 alignas(64) int valid[16];
                 const std::size_t count = std::min<std::size_t>(16, n - first);
-                for (std::size_t j = 0; j < 16; ++j) {
-                    RTCRay r;
-                    const bool active = j < count;
-                    fill_ray(active ? rays[first + j] : Ray{},
-                             static_cast<unsigned>(first + j), r);
-                    valid[j] = active && r.tnear <= r.tfar ? -1 : 0;
-                    rp.org_x[j] = r.org_x;
-                    rp.org_y[j] = r.org_y;
-                    rp.org_z[j] = r.org_z;
-                    rp.tnear[j] = r.tnear;
-                    rp.dir_x[j] = r.dir_x;
-                    rp.dir_y[j] = r.dir_y;
-                    rp.dir_z[j] = r.dir_z;
-                    rp.time[j] = 0.0f;
-                    rp.tfar[j] = r.tfar;
-                    rp.mask[j] = r.mask;
-                    rp.id[j] = r.id;
-                    rp.flags[j] = 0;
-                }
+                fill_packet(rays, first, rp, valid);
                 rtcOccluded16(valid, m_impl->scene, &ctx.rtc, &rp);
                 for (std::size_t j = 0; j < count; ++j)
                     occluded[first + j] = valid[j] == -1 && rp.tfar[j] == kNegInfinity;

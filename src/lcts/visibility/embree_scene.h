@@ -93,13 +93,6 @@ class EmbreeScene {
     /// pair is unknown. Exposed for tests and diagnostics.
     std::uint32_t primitive_of(unsigned geom_id, unsigned prim_id) const;
 
-    /// Triangulation of a polygon's vertex loop by ear clipping in the plane of
-    /// coordinates (axis_u, axis_v): index triples into `verts`, counter-clockwise
-    /// or clockwise as the input. Never a fan for concave input; zero-area ears
-    /// are omitted, so a degenerate polygon may give fewer than n − 2 triangles.
-    static std::vector<std::array<std::uint32_t, 3>> triangulate(
-        std::span<const Vec3> verts, int axis_u, int axis_v);
-
     struct Impl;  ///< Embree handles and callback data (defined in the .cpp)
 
   private:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/geometry/primitives.h"
 
 namespace lcts {
@@ -49,16 +50,6 @@ struct BoundaryPlane {
     std::uint32_t prim;
     Plane plane;
 };
-
-bool convex_polygon(std::span<const Vec3> verts, const Vec3d& normal) {
-    const std::size_t n = verts.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3d a = verts[i].cast<double>(), b = verts[(i + 1) % n].cast<double>(),
-                    c = verts[(i + 2) % n].cast<double>();
-        if ((b - a).cross(c - b).dot(normal) < 0.0) return false;
-    }
-    return true;
-}
 
 }  // namespace
 
@@ -173,7 +164,7 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& rece
         corners = {v0, v0 + t.e1.cast<double>(), v0 + t.e2.cast<double>()};
     } else {
         const auto verts = g.polygon_vertices(prim);
-        if (!convex_polygon(verts, plane.n)) return false;
+        if (!is_convex_polygon(verts, plane.n)) return false;
         for (const Vec3& v : verts) corners.push_back(v.cast<double>());
     }
     double rlo, rhi, slo, shi;

@@ -1,0 +1,110 @@
+#include "lcts/geometry/polygon.h"
+
+#include <Eigen/Core>
+
+namespace lcts {
+
+std::vector<std::array<std::uint32_t, 3>> triangulate_polygon(std::span<const Vec3> verts,
+                                                              int axis_u, int axis_v) {
+    std::vector<std::array<std::uint32_t, 3>> out;
+    const std::size_t n = verts.size();
+    if (n < 3) return out;
+    std::vector<Eigen::Vector2d> p(n);
+    for (std::size_t i = 0; i < n; ++i)
+        p[i] = Eigen::Vector2d(verts[i][axis_u], verts[i][axis_v]);
+    // Orientation of the loop (shoelace), so that "convex" means cross > 0.
+    double area2 = 0.0;
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+        area2 += p[j].x() * p[i].y() - p[i].x() * p[j].y();
+    const double orient = area2 >= 0.0 ? 1.0 : -1.0;
+    auto cross = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        return orient * ((p[b].x() - p[a].x()) * (p[c].y() - p[b].y()) -
+                         (p[b].y() - p[a].y()) * (p[c].x() - p[b].x()));
+    };
+    auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        if (cross(a, b, c) > 0.0) out.push_back({a, b, c});
+    };
+    // Closed test: q inside or on the boundary of the convex triangle (a, b, c).
+    auto inside = [&](std::uint32_t q, std::uint32_t a, std::uint32_t b,
+                      std::uint32_t c) {
+        return cross(a, b, q) >= 0.0 && cross(b, c, q) >= 0.0 && cross(c, a, q) >= 0.0;
+    };
+
+    std::vector<std::uint32_t> ring(n);
+    for (std::uint32_t i = 0; i < n; ++i) ring[i] = i;
+    std::size_t k = 0;       // where the ear search continues
+    std::size_t misses = 0;  // vertices tested since the last ear
+    while (ring.size() > 3) {
+        const std::size_t m = ring.size();
+        k %= m;
+        const std::uint32_t a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
+        bool ear = cross(a, b, c) > 0.0;
+        // An ear holds no other vertex of the remaining loop; only reflex or flat
+        // vertices can lie inside, but testing all is simple and n is small.
+        for (std::size_t j = 0; ear && j < m; ++j) {
+            const std::uint32_t q = ring[j];
+            if (q == a || q == b || q == c) continue;
+            if (p[q] == p[a] || p[q] == p[b] || p[q] == p[c]) continue;
+            if (inside(q, a, b, c)) ear = false;
+        }
+        if (!ear && ++misses <= m) {
+            ++k;
+            continue;
+        }
+        // An ear, or no ear left (rounding or degenerate input): clip anyway so
+        // that the loop always terminates; flat ears are dropped by emit().
+        emit(a, b, c);
+        ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(k));
+        misses = 0;
+    }
+    emit(ring[0], ring[1], ring[2]);
+    return out;
+}
+
+bool is_convex_polygon(std::span<const Vec3> verts, const Vec3d& normal,
+                       double tolerance) {
+    const std::size_t n = verts.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3d a = verts[i].cast<double>();
+        const Vec3d b = verts[(i + 1) % n].cast<double>();
+        const Vec3d c = verts[(i + 2) % n].cast<double>();
+        const Vec3d e0 = b - a, e1 = c - b;
+        if (e0.cross(e1).dot(normal) < -tolerance * e0.norm() * e1.norm() * normal.norm())
+            return false;
+    }
+    return true;
+}
+
+bool is_convex_primitive(const Geometry& geometry, std::uint32_t prim) {
+    switch (geometry.type(prim)) {
+        case PrimType::Sphere:
+        case PrimType::Triangle:
+            return true;
+        case PrimType::Cone:
+            return false;
+        case PrimType::Polygon:
+        case PrimType::Patch: {
+            // Every corner turns the same way in the polygon's projection plane.
+            const Polygon& poly = geometry.polygon(prim);
+            const auto v = geometry.polygon_vertices(prim);
+            const int u = poly.axis_u, w = poly.axis_v;
+            const std::size_t n = v.size();
+            int sign = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const Vec3& a = v[i];
+                const Vec3& b = v[(i + 1) % n];
+                const Vec3& c = v[(i + 2) % n];
+                const double cr = (double(b[u]) - a[u]) * (double(c[w]) - b[w]) -
+                                  (double(b[w]) - a[w]) * (double(c[u]) - b[u]);
+                const int s = cr > 0 ? 1 : (cr < 0 ? -1 : 0);
+                if (s == 0) continue;
+                if (sign == 0) sign = s;
+                if (s != sign) return false;
+            }
+            return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace lcts
