@@ -79,6 +79,18 @@ void record_from_cut(const KdTree& tree, const Ray& ray,
     counters += c;
 }
 
+namespace {
+
+// Where rope traversal from inside the tree stops: where the ray leaves the
+// root box, or the segment's end when it ends inside (or misses the box).
+float rope_end(const KdTree& tree, const Ray& ray, float eps) {
+    detail::Frame f;
+    int face;
+    return detail::root_frame(tree, ray, eps, f, face) ? f.tb : ray.tmax;
+}
+
+}  // namespace
+
 Hit closest_hit_rope_from(const KdTree& tree, const Ray& ray, std::uint32_t leaf,
                           float t_entry, int entry_face, Hit best,
                           TraversalCounters& counters) {
@@ -89,13 +101,7 @@ Hit closest_hit_rope_from(const KdTree& tree, const Ray& ray, std::uint32_t leaf
         vis.best_t = best.t;
         vis.best_prim = best.prim;
     }
-    float t_end = ray.tmax;
-    {
-        detail::Frame f;
-        int face;
-        if (detail::root_frame(tree, ray, tol.eps, f, face)) t_end = f.tb;
-    }
-    detail::traverse_ropes(tree, ray, leaf, t_entry, t_end,
+    detail::traverse_ropes(tree, ray, leaf, t_entry, rope_end(tree, ray, tol.eps),
                            detail::point_at(ray, t_entry), entry_face, false, tol, vis,
                            c);
     counters += c;
@@ -108,13 +114,7 @@ bool any_hit_rope_from(const KdTree& tree, const Ray& ray, std::uint32_t leaf,
     TraversalCounters c;
     const detail::Tolerance tol = detail::make_tolerance(tree, ray);
     detail::AnyVisitor vis{tree.geometry(), ray, tree, ignore, c};
-    float t_end = ray.tmax;
-    {
-        detail::Frame f;
-        int face;
-        if (detail::root_frame(tree, ray, tol.eps, f, face)) t_end = f.tb;
-    }
-    detail::traverse_ropes(tree, ray, leaf, t_entry, t_end,
+    detail::traverse_ropes(tree, ray, leaf, t_entry, rope_end(tree, ray, tol.eps),
                            detail::point_at(ray, t_entry), entry_face, false, tol, vis,
                            c);
     counters += c;

@@ -36,6 +36,10 @@ enum class TraversalDecision : std::uint8_t {
 /// split plane; kExitRootFace + f (f = 2·axis + (0 low, 1 high)) a face of the
 /// tree's root box; kExitSegmentEnd means the segment ends inside the cell.
 inline constexpr std::uint32_t kExitRootFace = 0xfffffff0u;
+/// True when exit plane code `p` names a kd node's split plane.
+inline constexpr bool is_kd_plane(std::uint32_t p) {
+    return p < kExitRootFace;
+}
 inline constexpr std::uint32_t kExitSegmentEnd = 0xffffffffu;
 inline constexpr std::uint32_t kNoRecord = 0xffffffffu;
 
