@@ -16,7 +16,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,13 +31,13 @@
 #include "lcts/scene/load.h"
 #include "lcts/traverse/traverse.h"
 #include "lcts/util/atomic_file.h"
+#include "lcts/util/timer.h"
 #include "lcts/visibility/embree_scene.h"
 
 namespace {
 
 using namespace lcts;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 struct Options {
     fs::path spd = "../shared/data/spd";
@@ -50,10 +49,6 @@ struct Options {
     std::vector<int> threads{1, 2};
     KdPreset preset = KdPreset::Default;
 };
-
-double seconds_since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // Primary rays in tile order: 16×16 tiles, each made of 4×4 blocks, so that
 // every 16 consecutive rays form a 4×4 pixel square (for rtcIntersect16) and
@@ -123,10 +118,10 @@ double best_time(std::size_t n, int repeat,
                  const std::function<void(std::size_t, std::size_t)>& body) {
     double best = 1e30;
     for (int r = 0; r < repeat; ++r) {
-        const auto t0 = Clock::now();
+        const Stopwatch clock;
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
                           [&](const auto& range) { body(range.begin(), range.end()); });
-        best = std::min(best, seconds_since(t0));
+        best = std::min(best, clock.seconds());
     }
     return best;
 }
@@ -305,17 +300,17 @@ int main(int argc, char** argv) {
         }
     }
     const std::string load_before = load_average();
-    const auto wall = Clock::now();
+    const Stopwatch wall;
 
     std::vector<Row> primary, occlusion;
     std::vector<BuildRow> builds;
     auto build_both = [&](const std::string& name, const Geometry& g, int threads,
                           std::unique_ptr<KdTree>& tree,
                           std::unique_ptr<EmbreeScene>& embree) {
-        const auto t0 = Clock::now();
+        const Stopwatch clock;
         tree = std::make_unique<KdTree>(g, params_for(opt.preset));
         BuildRow b;
-        b.kd_seconds = seconds_since(t0);
+        b.kd_seconds = clock.seconds();
         embree = std::make_unique<EmbreeScene>(g);
         b.scene = name;
         b.prims = g.size();
@@ -381,7 +376,7 @@ int main(int argc, char** argv) {
     } else {
         std::fprintf(stderr, "no Cornell box at %s: skipping\n", opt.cornell.c_str());
     }
-    const double total_seconds = seconds_since(wall);
+    const double total_seconds = wall.seconds();
     const std::string load_after = load_average();
 
     // Report.

@@ -5,13 +5,13 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "lcts/kdtree/sah.h"
 #include "lcts/scene/error.h"
+#include "lcts/util/timer.h"
 
 namespace lcts {
 
@@ -368,7 +368,7 @@ class Builder {
 
 KdTree::KdTree(const Geometry& geometry, const KdBuildParams& params)
     : m_geometry(&geometry) {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     const std::uint32_t n = geometry.size();
 
     // Validate the input and compute the primitives' boxes
@@ -493,8 +493,7 @@ KdTree::KdTree(const Geometry& geometry, const KdBuildParams& params)
                     m_prims.size() * sizeof(std::uint32_t) +
                     m_leaf_index.size() * sizeof(std::uint32_t) +
                     m_leaf_data.size() * sizeof(LeafData);
-    m_stats.build_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    m_stats.build_seconds = clock.seconds();
 }
 
 std::uint32_t KdTree::rope(std::uint32_t leaf, int face) const {

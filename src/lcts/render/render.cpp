@@ -5,11 +5,11 @@
 #include <tbb/parallel_for.h>
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "lcts/traverse/traverse.h"
+#include "lcts/util/timer.h"
 #include "lcts/visibility/embree_scene.h"
 
 namespace lcts {
@@ -70,11 +70,6 @@ class EmbreeTracer final : public BlockTracer {
     const EmbreeScene& m_scene;
     EmbreePath m_path;
 };
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-        .count();
-}
 
 }  // namespace
 
@@ -147,7 +142,7 @@ RenderResult render(const Scene& scene, const Camera& camera,
 
     // Trace every block: generate its rays, ask the tracer, scatter the hits.
     tbb::enumerable_thread_specific<TraversalCounters> counters;
-    const auto trace_start = std::chrono::steady_clock::now();
+    const Stopwatch trace_clock;
     tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const auto& range) {
         std::vector<Ray> rays;
         std::vector<Hit> hits;
@@ -171,10 +166,10 @@ RenderResult render(const Scene& scene, const Camera& camera,
             if (progress) progress->advance(block.size());
         }
     });
-    result.stats.seconds_ray_shooting = seconds_since(trace_start);
+    result.stats.seconds_ray_shooting = trace_clock.seconds();
 
     // Shade (cheap, separate so the ray-shooting time is the tracer's).
-    const auto shade_start = std::chrono::steady_clock::now();
+    const Stopwatch shade_clock;
     tbb::enumerable_thread_specific<std::uint64_t> hit_counts(0);
     tbb::parallel_for(tbb::blocked_range<int>(0, res), [&](const auto& rows) {
         std::uint64_t& n_hit = hit_counts.local();
@@ -188,7 +183,7 @@ RenderResult render(const Scene& scene, const Camera& camera,
             }
         }
     });
-    result.stats.seconds_shading = seconds_since(shade_start);
+    result.stats.seconds_shading = shade_clock.seconds();
 
     result.stats.rays = static_cast<std::uint64_t>(res) * res;
     result.stats.rays_hit = hit_counts.combine(std::plus<>());
