@@ -1,9 +1,8 @@
-// radiosity-view: the shaft hull against closed forms, and the executable
-// driven end to end — screenshots of a Cornell box (synthetic, and solved by
-// `radiosity solve` when that exists) checked pixel by pixel, the three input
-// formats, the camera options, links, shafts and the oracles' per-link
-// details, and bad input; the links a picked leaf shows (its own and its
-// ancestors') against the solver's hierarchy.
+// radiosity-view driven end to end: screenshots of a Cornell box
+// (synthetic, and solved by `radiosity solve`) checked pixel by pixel, the
+// three input formats, the camera options, links, shafts and the oracles'
+// per-link details, the ancestors' links of a picked leaf, and bad input and
+// options (exit status 2, one line). Under LCTS_VIEWER=OFF every case skips.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -14,7 +13,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,419 +34,11 @@
 #include <stb/stb_image.h>
 #pragma GCC diagnostic pop
 
-#include "viewer/convex_hull.h"
-#include "viewer/link_selection.h"
-#include "lcts/scene/load.h"
-#include "radiosity/leaf_mesh.h"
-#include "radiosity/vtp_writer.h"
-#include "radiosity/solver.h"
+#include "viewer_test_util.h"
 
-namespace fs = std::filesystem;
-using lcts::view::convex_hull;
-using lcts::view::HullFace;
-using lcts::view::Point3;
+using namespace viewer_test;
 
 namespace {
-
-// ---------------------------------------------------------------- hull ---
-
-Point3 sub(const Point3& a, const Point3& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Point3& a, const Point3& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Point3 cross(const Point3& a, const Point3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0]};
-}
-
-/// Volume enclosed by the faces (divergence theorem, fan per face).
-double hull_volume(const std::vector<Point3>& p, const std::vector<HullFace>& faces) {
-    double v = 0.0;
-    for (const HullFace& f : faces)
-        for (std::size_t i = 1; i + 1 < f.vertices.size(); ++i)
-            v += dot(p[f.vertices[0]], cross(p[f.vertices[i]], p[f.vertices[i + 1]])) /
-                 6.0;
-    return v;
-}
-
-/// Every point on the inner side of every face; every face's winding agrees
-/// with its normal; V − E + F = 2.
-void expect_valid_hull(const std::vector<Point3>& p, const std::vector<HullFace>& faces,
-                       double eps) {
-    std::size_t edges = 0;
-    std::vector<bool> used(p.size(), false);
-    for (const HullFace& f : faces) {
-        ASSERT_GE(f.vertices.size(), 3u);
-        edges += f.vertices.size();
-        const double d = dot(f.normal, p[f.vertices[0]]);
-        for (const Point3& q : p) EXPECT_LE(dot(f.normal, q) - d, eps);
-        const Point3 n = cross(sub(p[f.vertices[1]], p[f.vertices[0]]),
-                               sub(p[f.vertices[2]], p[f.vertices[0]]));
-        EXPECT_GT(dot(n, f.normal), 0.0);
-        for (const int v : f.vertices) used[v] = true;
-    }
-    std::size_t vertices = 0;
-    for (const bool u : used) vertices += u;
-    EXPECT_EQ(static_cast<long>(vertices) - static_cast<long>(edges / 2) +
-                  static_cast<long>(faces.size()),
-              2);
-}
-
-TEST(ConvexHull, CubeCornersGiveSixQuads) {
-    std::vector<Point3> p;
-    for (int i = 0; i < 8; ++i)
-        p.push_back({double(i & 1), double((i >> 1) & 1), double(i >> 2)});
-    const auto faces = convex_hull(p);
-    ASSERT_EQ(faces.size(), 6u);
-    for (const HullFace& f : faces) EXPECT_EQ(f.vertices.size(), 4u);
-    expect_valid_hull(p, faces, 1e-12);
-    EXPECT_NEAR(hull_volume(p, faces), 1.0, 1e-12);
-}
-
-// The hull of a convex polygon P and its translate P + t is an oblique prism
-// of volume area(P)·|t·n| with n + 2 faces — the shaft between two parallel
-// equal elements.
-TEST(ConvexHull, TranslatedPolygonIsPrism) {
-    for (unsigned seed = 1; seed <= 300; ++seed) {
-        SCOPED_TRACE("seed " + std::to_string(seed));
-        std::mt19937 rng(seed);
-        std::uniform_real_distribution<double> u(-1.0, 1.0);
-        const int n = 3 + static_cast<int>(seed % 5);
-        Point3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
-        Point3 nrm = cross(a, b);
-        const double nl = std::sqrt(dot(nrm, nrm));
-        if (nl < 0.05) continue;
-        nrm = {nrm[0] / nl, nrm[1] / nl, nrm[2] / nl};
-        const double al = std::sqrt(dot(a, a));
-        const Point3 e{a[0] / al, a[1] / al, a[2] / al}, f = cross(nrm, e);
-        const double r = 0.2 + std::abs(u(rng)) * 100.0, phase = u(rng);
-        const Point3 c{u(rng) * 500, u(rng) * 500, u(rng) * 500};
-        Point3 t{u(rng) * 300, u(rng) * 300, u(rng) * 300};
-        if (std::abs(dot(t, nrm)) < 1.0) continue;
-        std::vector<Point3> p;
-        for (int s = 0; s < 2; ++s)
-            for (int i = 0; i < n; ++i) {
-                const double ang = phase + 2.0 * M_PI * i / n;
-                Point3 q;
-                for (int k = 0; k < 3; ++k)
-                    q[k] = c[k] + r * (std::cos(ang) * e[k] + std::sin(ang) * f[k]) +
-                           s * t[k];
-                p.push_back(q);
-            }
-        const auto faces = convex_hull(p);
-        EXPECT_EQ(faces.size(), static_cast<std::size_t>(n + 2));
-        const double area = 0.5 * n * r * r * std::sin(2.0 * M_PI / n);
-        const double expected = area * std::abs(dot(t, nrm));
-        EXPECT_NEAR(hull_volume(p, faces), expected, 1e-9 * expected + 1e-6);
-        expect_valid_hull(p, faces, 1e-6);
-    }
-}
-
-TEST(ConvexHull, DegenerateInput) {
-    // Coplanar: one face, the 2D hull (the inner point is dropped)
-    const std::vector<Point3> flat = {
-        {0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {1, 1, 0}};
-    const auto faces = convex_hull(flat);
-    ASSERT_EQ(faces.size(), 1u);
-    EXPECT_EQ(faces[0].vertices.size(), 4u);
-    EXPECT_NEAR(std::abs(faces[0].normal[2]), 1.0, 1e-12);
-    // Collinear, coincident, too few
-    EXPECT_TRUE(convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}).empty());
-    EXPECT_TRUE(convex_hull({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}).empty());
-    EXPECT_TRUE(convex_hull({{0, 0, 0}, {1, 0, 0}}).empty());
-}
-
-// ------------------------------------------------------ link selection ---
-
-using lcts::view::LinkIndex;
-using lcts::view::LinkSelection;
-constexpr auto npos = std::string::npos;
-
-TEST(LinkSelection, HierarchyProblems) {
-    using lcts::view::hierarchy_problem;
-    EXPECT_EQ(hierarchy_problem({}), "");
-    EXPECT_EQ(hierarchy_problem({-1, 0, 0, 1, 1, -1, 5}), "");
-    EXPECT_NE(hierarchy_problem({-1, 7}).find("element 1 has parent 7"), npos);
-    EXPECT_NE(hierarchy_problem({-1, -2}).find("element 1 has parent -2"), npos);
-    EXPECT_NE(hierarchy_problem({0}).find("element 0 is its own ancestor"), npos);
-    EXPECT_NE(hierarchy_problem({-1, 2, 3, 1, 0}).find("is its own ancestor"), npos);
-}
-
-// Root 0 → 1 → 2 (the leaf picked), 3 a sibling of 2; 4–7 other roots.
-TEST(LinkSelection, OwnLinksAndTheAncestorsReceivedOnes) {
-    // Links (source → receiver): 0: 5 → 2 and 1: 2 → 4 the leaf's own; 2:
-    // 5 → 1 the parent's; 3: 6 → 0, 4: 7 → 0 the root's; 5: 2 → 1 received
-    // by the parent from the leaf itself (own, not repeated); 6: 5 → 3 the
-    // sibling's and 7: 1 → 5 sent by the parent (neither light the leaf)
-    const LinkIndex index({5, 2, 5, 6, 7, 2, 5, 1}, {2, 4, 1, 0, 0, 1, 3, 5},
-                          {-1, 0, 1, 1, -1, -1, -1, -1});
-    ASSERT_TRUE(index.has_hierarchy());
-    const LinkSelection s = index.select(2);
-    EXPECT_EQ(s.own, (std::vector<std::size_t>{0, 1, 5}));
-    ASSERT_EQ(s.ancestors.size(), 2u);
-    EXPECT_EQ(s.ancestors[0], (std::vector<std::size_t>{2}));     // the parent
-    EXPECT_EQ(s.ancestors[1], (std::vector<std::size_t>{3, 4}));  // the root
-    EXPECT_EQ(describe(s, true), "6 links: 3 own, 3 from 2 ancestors (level 0: 2, 1: 1)");
-    EXPECT_EQ(describe(s, false), "3 own links (l adds 3 from 2 ancestors)");
-    EXPECT_EQ(describe(index.select(0), true), "2 links: 2 own, no ancestors (a patch)");
-    EXPECT_TRUE(index.select(99).own.empty());
-    EXPECT_TRUE(index.select(99).ancestors.empty());
-    // Without a hierarchy: the own links only, and the text says why
-    const LinkIndex flat({5, 2, 5}, {2, 4, 1}, {});
-    const LinkSelection f = flat.select(2);
-    EXPECT_EQ(f.own, (std::vector<std::size_t>{0, 1}));
-    EXPECT_TRUE(f.ancestors.empty());
-    EXPECT_NE(describe(f, true).find("no element_parent"), npos) << describe(f, true);
-}
-
-// ------------------------------------------------- synthetic solutions ---
-
-struct Quad {
-    std::array<Point3, 4> v;
-    std::array<double, 3> radiosity, emission, reflectance;
-};
-
-/// The Cornell box (REFERENCES §6 geometry) with made-up radiosity values: a
-/// bright light just under the ceiling, a red wall at x ≈ 553–556, a green
-/// wall at x = 0, white elsewhere darkening towards the floor. Each surface is
-/// split into 2 × 2 elements (level 1), the light into 1 (level 0).
-struct Mesh {
-    std::vector<Point3> points;  // 4 per element
-    std::vector<Quad> cells;
-    std::vector<int> level, patch;
-};
-
-Mesh synthetic_cornell_box() {
-    const std::array<double, 3> white{0.73, 0.71, 0.68}, red{0.63, 0.065, 0.05},
-        green{0.14, 0.45, 0.091}, none{0, 0, 0};
-    std::vector<Quad> patches;
-    auto add = [&](std::array<Point3, 4> v, std::array<double, 3> rho) {
-        patches.push_back({v, none, none, rho});
-    };
-    add({{{552.8, 0, 0}, {0, 0, 0}, {0, 0, 559.2}, {549.6, 0, 559.2}}}, white);  // floor
-    add({{{556, 548.8, 0}, {556, 548.8, 559.2}, {0, 548.8, 559.2}, {0, 548.8, 0}}},
-        white);
-    add({{{549.6, 0, 559.2}, {0, 0, 559.2}, {0, 548.8, 559.2}, {556, 548.8, 559.2}}},
-        white);
-    add({{{552.8, 0, 0}, {549.6, 0, 559.2}, {556, 548.8, 559.2}, {556, 548.8, 0}}}, red);
-    add({{{0, 0, 559.2}, {0, 0, 0}, {0, 548.8, 0}, {0, 548.8, 559.2}}}, green);
-    auto block = [&](std::array<std::array<double, 2>, 4> top, double h) {
-        std::array<Point3, 4> t;
-        for (int i = 0; i < 4; ++i) t[i] = {top[i][0], h, top[i][1]};
-        add(t, white);
-        for (int i = 0; i < 4; ++i) {
-            const Point3 a = t[i], b = t[(i + 1) % 4];
-            add({{a, {a[0], 0, a[2]}, {b[0], 0, b[2]}, b}}, white);
-        }
-    };
-    block({{{130, 65}, {82, 225}, {240, 272}, {290, 114}}}, 165);
-    block({{{423, 247}, {265, 296}, {314, 456}, {472, 406}}}, 330);
-
-    Mesh m;
-    auto emit = [&](const std::array<Point3, 4>& v, const Quad& q, int level, int patch) {
-        for (const Point3& p : v) m.points.push_back(p);
-        m.cells.push_back(q);
-        m.cells.back().v = v;
-        m.level.push_back(level);
-        m.patch.push_back(patch);
-    };
-    // Light first, so that element 0 is the light
-    Quad light{
-        {{{343, 548.3, 227}, {343, 548.3, 332}, {213, 548.3, 332}, {213, 548.3, 227}}},
-        {40, 28, 10},
-        {17, 12, 4},
-        {0.78, 0.78, 0.78}};
-    emit(light.v, light, 0, 0);
-    for (std::size_t pi = 0; pi < patches.size(); ++pi) {
-        const Quad& q = patches[pi];
-        auto lerp = [&](double s, double t) {
-            Point3 r;
-            for (int k = 0; k < 3; ++k)
-                r[k] = (1 - s) * (1 - t) * q.v[0][k] + s * (1 - t) * q.v[1][k] +
-                       s * t * q.v[2][k] + (1 - s) * t * q.v[3][k];
-            return r;
-        };
-        for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2; ++j) {
-                const double s0 = i / 2.0, s1 = (i + 1) / 2.0, t0 = j / 2.0,
-                             t1 = (j + 1) / 2.0;
-                const std::array<Point3, 4> v = {lerp(s0, t0), lerp(s1, t0), lerp(s1, t1),
-                                                 lerp(s0, t1)};
-                const double y = (v[0][1] + v[1][1] + v[2][1] + v[3][1]) / 4.0;
-                Quad e = q;
-                for (int k = 0; k < 3; ++k)
-                    e.radiosity[k] = q.reflectance[k] * (0.35 + 0.5 * y / 548.8);
-                emit(v, e, 1, static_cast<int>(pi) + 1);
-            }
-    }
-    return m;
-}
-
-enum class Format { vtp, vtu, legacy };
-
-/// Writes `m` as ASCII VTK: XML PolyData, XML UnstructuredGrid or legacy
-/// POLYDATA. `with_radiosity` false leaves the radiosity arrays out;
-/// `camera` (10 values) adds the field-data camera.
-void write_mesh(const fs::path& file, const Mesh& m, Format format,
-                bool with_radiosity = true, const std::vector<double>& camera = {}) {
-    std::ofstream o(file);
-    const std::size_t n = m.cells.size();
-    auto triples = [&](auto get) {
-        for (std::size_t c = 0; c < n; ++c) {
-            const auto v = get(m.cells[c]);
-            o << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
-        }
-    };
-    auto point_radiosity = [&] {
-        for (std::size_t c = 0; c < n; ++c)
-            for (int k = 0; k < 4; ++k)
-                o << m.cells[c].radiosity[0] << ' ' << m.cells[c].radiosity[1] << ' '
-                  << m.cells[c].radiosity[2] << '\n';
-    };
-    auto ints = [&](auto get) {
-        for (std::size_t c = 0; c < n; ++c) o << get(c) << '\n';
-    };
-    if (format == Format::legacy) {
-        o << "# vtk DataFile Version 3.0\nsynthetic Cornell box\nASCII\nDATASET "
-             "POLYDATA\n";
-        if (!camera.empty()) {
-            o << "FIELD FieldData 1\ncamera 10 1 float\n";
-            for (double c : camera) o << c << ' ';
-            o << '\n';
-        }
-        o << "POINTS " << m.points.size() << " float\n";
-        for (const Point3& p : m.points) o << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
-        o << "POLYGONS " << n << ' ' << 5 * n << '\n';
-        for (std::size_t c = 0; c < n; ++c)
-            o << "4 " << 4 * c << ' ' << 4 * c + 1 << ' ' << 4 * c + 2 << ' ' << 4 * c + 3
-              << '\n';
-        o << "CELL_DATA " << n << "\nFIELD FieldData " << (with_radiosity ? 6 : 5)
-          << '\n';
-        if (with_radiosity) {
-            o << "radiosity 3 " << n << " float\n";
-            triples([](const Quad& q) { return q.radiosity; });
-        }
-        o << "emission 3 " << n << " float\n";
-        triples([](const Quad& q) { return q.emission; });
-        o << "reflectance 3 " << n << " float\n";
-        triples([](const Quad& q) { return q.reflectance; });
-        o << "level 1 " << n << " int\n";
-        ints([&](std::size_t c) { return m.level[c]; });
-        o << "patch_id 1 " << n << " int\n";
-        ints([&](std::size_t c) { return m.patch[c]; });
-        o << "element_id 1 " << n << " int\n";
-        ints([&](std::size_t c) { return c; });
-        if (with_radiosity) {
-            o << "POINT_DATA " << m.points.size() << "\nFIELD FieldData 1\nradiosity 3 "
-              << m.points.size() << " float\n";
-            point_radiosity();
-        }
-        return;
-    }
-    const bool poly = format == Format::vtp;
-    const char* type = poly ? "PolyData" : "UnstructuredGrid";
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"" << type
-      << "\" version=\"0.1\" byte_order=\"LittleEndian\">\n<" << type << ">\n";
-    if (!camera.empty()) {
-        o << "<FieldData><DataArray type=\"Float32\" Name=\"camera\" "
-             "NumberOfTuples=\"1\" "
-             "NumberOfComponents=\"10\" format=\"ascii\">\n";
-        for (double c : camera) o << c << ' ';
-        o << "\n</DataArray></FieldData>\n";
-    }
-    o << "<Piece NumberOfPoints=\"" << m.points.size() << "\" "
-      << (poly ? "NumberOfPolys" : "NumberOfCells") << "=\"" << n << "\">\n";
-    auto array = [&](const char* t, const char* name, int comps) {
-        o << "<DataArray type=\"" << t << "\" Name=\"" << name
-          << "\" NumberOfComponents=\"" << comps << "\" format=\"ascii\">\n";
-    };
-    o << "<PointData>\n";
-    if (with_radiosity) {
-        array("Float32", "radiosity", 3);
-        point_radiosity();
-        o << "</DataArray>\n";
-    }
-    o << "</PointData>\n<CellData>\n";
-    if (with_radiosity) {
-        array("Float32", "radiosity", 3);
-        triples([](const Quad& q) { return q.radiosity; });
-        o << "</DataArray>\n";
-    }
-    array("Float32", "emission", 3);
-    triples([](const Quad& q) { return q.emission; });
-    o << "</DataArray>\n";
-    array("Float32", "reflectance", 3);
-    triples([](const Quad& q) { return q.reflectance; });
-    o << "</DataArray>\n";
-    array("Int32", "level", 1);
-    ints([&](std::size_t c) { return m.level[c]; });
-    o << "</DataArray>\n";
-    array("Int32", "patch_id", 1);
-    ints([&](std::size_t c) { return m.patch[c]; });
-    o << "</DataArray>\n";
-    array("Int32", "element_id", 1);
-    ints([&](std::size_t c) { return c; });
-    o << "</DataArray>\n</CellData>\n<Points>\n";
-    array("Float32", "points", 3);
-    for (const Point3& p : m.points) o << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
-    o << "</DataArray>\n</Points>\n<" << (poly ? "Polys" : "Cells") << ">\n";
-    array("Int32", "connectivity", 1);
-    for (std::size_t i = 0; i < 4 * n; ++i) o << i << ' ';
-    o << "\n</DataArray>\n";
-    array("Int32", "offsets", 1);
-    for (std::size_t c = 1; c <= n; ++c) o << 4 * c << ' ';
-    o << "\n</DataArray>\n";
-    if (!poly) {
-        array("UInt8", "types", 1);
-        for (std::size_t c = 0; c < n; ++c) o << "9 ";
-        o << "\n</DataArray>\n";
-    }
-    o << "</" << (poly ? "Polys" : "Cells") << ">\n</Piece>\n</" << type
-      << ">\n</VTKFile>\n";
-}
-
-/// Links from the light (element 0) to every floor element (1–4), from
-/// centre to centre, as XML PolyData lines; `cell_data` and `field_data`
-/// (XML DataArray elements) are added to the file's cell and field data.
-void write_links(const fs::path& file, const Mesh& m, const std::string& cell_data = "",
-                 const std::string& field_data = "") {
-    auto centre = [&](std::size_t c) {
-        Point3 r{0, 0, 0};
-        for (const Point3& p : m.cells[c].v)
-            for (int k = 0; k < 3; ++k) r[k] += p[k] / 4.0;
-        return r;
-    };
-    std::ofstream o(file);
-    const int n = 4;
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n<PolyData>\n";
-    if (!field_data.empty()) o << "<FieldData>\n" << field_data << "</FieldData>\n";
-    o << "<Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfLines=\"" << n
-      << "\">\n<CellData>\n"
-      << cell_data;
-    o << "<DataArray type=\"Float32\" Name=\"form_factor\" format=\"ascii\">0.02 0.04 "
-         "0.01 "
-         "0.03</DataArray>\n";
-    o << "<DataArray type=\"Float32\" Name=\"visibility\" format=\"ascii\">1 0.5 1 "
-         "0</DataArray>\n";
-    o << "<DataArray type=\"Int32\" Name=\"source_element\" format=\"ascii\">0 0 0 "
-         "0</DataArray>\n";
-    o << "<DataArray type=\"Int32\" Name=\"receiver_element\" format=\"ascii\">1 2 3 "
-         "4</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float32\" "
-         "NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (int l = 0; l < n; ++l) {
-        const Point3 a = centre(0), b = centre(1 + l);
-        o << a[0] << ' ' << a[1] << ' ' << a[2] << ' ' << b[0] << ' ' << b[1] << ' '
-          << b[2] << '\n';
-    }
-    o << "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int32\" "
-         "Name=\"connectivity\" "
-         "format=\"ascii\">0 1 2 3 4 5 6 7</DataArray>\n<DataArray type=\"Int32\" "
-         "Name=\"offsets\" format=\"ascii\">2 4 6 8</DataArray>\n</Lines>\n</Piece>\n"
-         "</PolyData>\n</VTKFile>\n";
-}
 
 // ------------------------------------------------------ running things ---
 
@@ -462,36 +52,6 @@ std::string quote(const std::string& s) {
     for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return r + "'";
 }
-
-fs::path temp_dir() {
-    static const fs::path dir = [] {
-        fs::path d = fs::temp_directory_path() /
-                     ("lcts-viewer-test-" + std::to_string(static_cast<long>(getpid())));
-        fs::create_directories(d);
-        return d;
-    }();
-    return dir;
-}
-
-/// Removes the temporary files when every test passed; keeps them (and says
-/// where) otherwise, so that failing screenshots can be looked at.
-class TempCleanup : public ::testing::Environment {
-  public:
-    void TearDown() override {
-        const fs::path d =
-            fs::temp_directory_path() /
-            ("lcts-viewer-test-" + std::to_string(static_cast<long>(getpid())));
-        if (!fs::exists(d)) return;
-        if (::testing::UnitTest::GetInstance()->Passed()) {
-            std::error_code ec;
-            fs::remove_all(d, ec);
-        } else {
-            std::printf("viewer test files kept in %s\n", d.string().c_str());
-        }
-    }
-};
-[[maybe_unused]] const auto* const g_cleanup =
-    ::testing::AddGlobalTestEnvironment(new TempCleanup);
 
 RunResult run(const std::string& command) {
     static int counter = 0;
@@ -665,112 +225,6 @@ double mean_abs_diff(const Image& a, const Image& b) {
     return s / a.rgb.size();
 }
 
-// ------------------------------------------------ a solved hierarchy ---
-
-/// The Cornell box solved coarsely in this process, written as solution and
-/// links files in the test's directory.
-struct SolvedCornell {
-    radiosity::Solution sol;
-    fs::path vtp, links;
-};
-
-const SolvedCornell& solved_cornell() {
-    static const SolvedCornell c = [] {
-        const lcts::Scene scene =
-            lcts::load_scene(fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj");
-        radiosity::SolverParams p;
-        p.eps = 1e-3;  // a few thousand links, at every level
-        p.min_area = 1e-3;
-        SolvedCornell out{radiosity::solve(scene, p), temp_dir() / "hierarchy.vtp",
-                          temp_dir() / "hierarchy.links.vtp"};
-        radiosity::write_vtp(out.vtp, out.sol, radiosity::build_leaf_mesh(out.sol));
-        radiosity::write_links_vtp(out.links, out.sol);
-        return out;
-    }();
-    return c;
-}
-
-vtkSmartPointer<vtkPolyData> read_polydata(const fs::path& file) {
-    vtkNew<vtkXMLPolyDataReader> reader;
-    reader->SetFileName(file.string().c_str());
-    reader->Update();
-    return reader->GetOutput();
-}
-
-/// The links file's index, as the viewer builds it from the file's arrays.
-LinkIndex index_of_file(const fs::path& links) {
-    const auto data = read_polydata(links);
-    std::vector<long long> source, receiver, parent;
-    vtkDataArray* s = data->GetCellData()->GetArray("source_element");
-    vtkDataArray* r = data->GetCellData()->GetArray("receiver_element");
-    for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
-        source.push_back(static_cast<long long>(s->GetComponent(l, 0)));
-        receiver.push_back(static_cast<long long>(r->GetComponent(l, 0)));
-    }
-    if (vtkDataArray* p = data->GetFieldData()->GetArray("element_parent"))
-        for (vtkIdType e = 0; e < p->GetNumberOfTuples(); ++e)
-            parent.push_back(static_cast<long long>(p->GetComponent(e, 0)));
-    return LinkIndex(source, receiver, parent);
-}
-
-/// From the solution itself: the links (as links-file cells, in
-/// write_links_vtp's order: by receiver, then the receiver's list) that
-/// `element` receives or sends (`own`), and that its ancestors receive.
-struct ExpectedLinks {
-    std::vector<std::size_t> own, all;
-    std::size_t ancestors = 0;
-};
-
-ExpectedLinks expected_links(const radiosity::Solution& sol, std::uint32_t element) {
-    std::vector<std::uint32_t> chain;  // the element and its ancestors
-    for (std::int64_t e = element; e >= 0; e = sol.elements[e].parent)
-        chain.push_back(static_cast<std::uint32_t>(e));
-    ExpectedLinks out;
-    out.ancestors = chain.size() - 1;
-    std::size_t cell = 0;
-    for (std::uint32_t r = 0; r < sol.links.size(); ++r)
-        for (const radiosity::Link& link : sol.links[r]) {
-            const bool own = r == element || link.source == element;
-            const bool inherited =
-                std::find(chain.begin(), chain.end(), r) != chain.end();
-            if (own) out.own.push_back(cell);
-            if (own || inherited) out.all.push_back(cell);
-            ++cell;
-        }
-    return out;
-}
-
-/// Own and ancestors' links together, ascending.
-std::vector<std::size_t> all_links(const LinkSelection& s) {
-    std::vector<std::size_t> all = s.own;
-    for (const auto& a : s.ancestors) all.insert(all.end(), a.begin(), a.end());
-    std::sort(all.begin(), all.end());
-    return all;
-}
-
-// Every leaf of the solved Cornell box: the viewer's selection from the links
-// file is exactly what the solver's hierarchy and links say.
-TEST(LinkSelection, EveryLeafOfASolvedSceneGetsItsAncestorsLinks) {
-    const SolvedCornell& c = solved_cornell();
-    const LinkIndex index = index_of_file(c.links);
-    ASSERT_TRUE(index.has_hierarchy());
-    std::size_t own = 0, inherited = 0, leaves = 0;
-    for (const std::uint32_t leaf : c.sol.leaves()) {
-        SCOPED_TRACE("leaf " + std::to_string(leaf));
-        const LinkSelection s = index.select(leaf);
-        const ExpectedLinks e = expected_links(c.sol, leaf);
-        EXPECT_EQ(s.own, e.own);
-        EXPECT_EQ(all_links(s), e.all);
-        EXPECT_EQ(s.ancestors.size(), e.ancestors);
-        EXPECT_EQ(s.ancestors.size(), c.sol.elements[leaf].level);
-        own += s.own.size();
-        inherited += s.ancestor_links();
-        ++leaves;
-    }
-    EXPECT_GT(leaves, 100u);
-    EXPECT_GT(inherited, own / 4) << "the ancestors deliver almost nothing?";
-}
-
 // ---------------------------------------------------------- screenshots ---
 
 TEST(ViewerScreenshot, SyntheticCornellBox) {
@@ -919,8 +373,8 @@ vtkIdType richest_link(const fs::path& links, const char* flat, Weight weight) {
     reader->SetFileName(links.string().c_str());
     reader->Update();
     vtkPolyData* data = reader->GetOutput();
-    vtkDataArray* first = data->GetCellData()->GetArray("oracle_first");
-    vtkDataArray* count = data->GetCellData()->GetArray("oracle_count");
+    vtkDataArray* first = data->GetCellData()->GetArray(schema::kDetailFirst);
+    vtkDataArray* count = data->GetCellData()->GetArray(schema::kDetailCount);
     vtkFieldData* fd = data->GetFieldData();
     if (!first || !count || !fd->GetArray(flat)) return -1;
     vtkIdType best = -1;
@@ -971,11 +425,12 @@ TEST(ViewerScreenshot, OracleDetailsOfAPickedLink) {
     // The link whose cut holds the most leaves with primitives, and the one
     // with the most shaft candidates
     const vtkIdType cut_link = richest_link(
-        hlcts.string() + ".links.vtp", "hlcts_cells", [](vtkFieldData* fd, vtkIdType i) {
-            return fd->GetArray("hlcts_kind")->GetComponent(i, 0) == 1.0;
+        hlcts.string() + ".links.vtp", schema::kDetailCellBoxes,
+        [](vtkFieldData* fd, vtkIdType i) {
+            return fd->GetArray(schema::kDetailCellKinds)->GetComponent(i, 0) == 1.0;
         });
     const vtkIdType shaft_link =
-        richest_link(shaft.string() + ".links.vtp", "shaft_candidates",
+        richest_link(shaft.string() + ".links.vtp", schema::kDetailPrimitives,
                      [](vtkFieldData*, vtkIdType) { return 1; });
     ASSERT_GE(cut_link, 0) << "no hlcts link with a non-empty leaf in its cut";
     ASSERT_GE(shaft_link, 0) << "no shaft link with candidates";
@@ -1028,7 +483,7 @@ TEST(ViewerScreenshot, PickedLeafShowsItsAncestorsLinks) {
     const fs::path old = temp_dir() / "hierarchy-old.links.vtp";
     {
         auto data = read_polydata(c.links);
-        data->GetFieldData()->RemoveArray("element_parent");
+        data->GetFieldData()->RemoveArray(schema::kElementParent);
         vtkNew<vtkXMLPolyDataWriter> writer;
         writer->SetFileName(old.string().c_str());
         writer->SetInputData(data);
@@ -1068,29 +523,44 @@ void expect_clean_failure(const RunResult& r, const fs::path& file) {
         EXPECT_EQ(r.err.find(trace), std::string::npos) << r.err;
 }
 
+/// The bad links files of bad_links() over `m` (those about the hierarchy
+/// when `hierarchy`, else those about oracle details) make the viewer fail
+/// cleanly with `vtp`.
+void expect_bad_links_refused(const fs::path& vtp, const Mesh& m, bool hierarchy) {
+    const fs::path d = vtp.parent_path();
+    for (const LinksCase& c : bad_links(m.cells.size())) {
+        if ((c.name.rfind("parents-", 0) == 0) != hierarchy) continue;
+        SCOPED_TRACE(c.name);
+        const fs::path f = d / (c.name + ".links.vtp");
+        write_links(f, m, c.extra);
+        expect_clean_failure(
+            run_viewer_no_x(quote(vtp.string()) + " --links " + quote(f.string()) +
+                            " --screenshot " + quote((d / "never.png").string())),
+            f);
+        EXPECT_FALSE(fs::exists(d / "never.png"));
+    }
+}
+
+/// The good links files of good_links() (selected as above) get past
+/// reading, to the missing display (status 1).
+void expect_good_links_accepted(const fs::path& vtp, const Mesh& m, bool hierarchy) {
+    const fs::path d = vtp.parent_path();
+    for (const LinksCase& c : good_links(m.cells.size())) {
+        if ((c.name.rfind("parents-", 0) == 0) != hierarchy) continue;
+        SCOPED_TRACE(c.name);
+        const fs::path f = d / (c.name + ".links.vtp");
+        write_links(f, m, c.extra);
+        EXPECT_EQ(run_viewer_no_x(quote(vtp.string()) + " --links " + quote(f.string()) +
+                                  " --screenshot " + quote((d / "never.png").string()))
+                      .status,
+                  1);
+    }
+}
+
 TEST(ViewerBadInput, MissingEmptyCorruptOrNotASolution) {
     LCTS_REQUIRE_VIEWER();
     const fs::path d = temp_dir();
-    const Mesh m = synthetic_cornell_box();
-    const fs::path missing = d / "missing.vtp", empty = d / "empty.vtp",
-                   garbage = d / "garbage.vtp", truncated = d / "truncated.vtp",
-                   no_rad = d / "no-radiosity.vtu", no_rad_vtk = d / "no-radiosity.vtk",
-                   wrong_ext = d / "solution.obj",
-                   wrong_type = d / "grid-as-polydata.vtp",
-                   garbage_vtk = d / "garbage.vtk";
-    { std::ofstream{empty}; }
-    std::ofstream(garbage) << "this is not VTK at all\n\x01\x02\x03";
-    std::ofstream(garbage_vtk)
-        << "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\n"
-           "POINTS 1000 float\n1 2 3\n";
-    write_mesh(truncated, m, Format::vtp);
-    fs::resize_file(truncated, fs::file_size(truncated) / 2);
-    write_mesh(no_rad, m, Format::vtu, false);
-    write_mesh(no_rad_vtk, m, Format::legacy, false);
-    write_mesh(wrong_ext, m, Format::vtp);
-    write_mesh(wrong_type, m, Format::vtu);
-    for (const fs::path& f : {missing, empty, garbage, garbage_vtk, truncated, no_rad,
-                              no_rad_vtk, wrong_ext, wrong_type}) {
+    for (const fs::path& f : write_bad_solutions(d, synthetic_cornell_box())) {
         SCOPED_TRACE(f.filename().string());
         expect_clean_failure(run_viewer_no_x(quote(f.string()) + " --screenshot " +
                                              quote((d / "never.png").string())),
@@ -1110,36 +580,9 @@ TEST(ViewerBadInput, BadLinksFile) {
                         " --screenshot " + quote((d / "never.png").string())),
         links);
     // Oracle ranges must lie inside their flat array, and that array must exist
-    const std::string ranges =
-        "<DataArray type=\"Int64\" Name=\"oracle_first\" format=\"ascii\">0 1 2 "
-        "3</DataArray>\n<DataArray type=\"Int32\" Name=\"oracle_count\" "
-        "format=\"ascii\">1 1 1 1</DataArray>\n";
-    auto candidates = [](int n) {
-        std::string a =
-            "<DataArray type=\"Int32\" Name=\"shaft_candidates\" "
-            "NumberOfTuples=\"" +
-            std::to_string(n) + "\" format=\"ascii\">";
-        for (int i = 0; i < n; ++i) a += std::to_string(i) + " ";
-        return a + "</DataArray>\n";
-    };
-    const fs::path short_flat = d / "short-candidates.links.vtp",
-                   no_flat = d / "no-candidates.links.vtp",
-                   good = d / "candidates.links.vtp";
-    write_links(short_flat, m, ranges, candidates(3));
-    write_links(no_flat, m, ranges);
-    write_links(good, m, ranges, candidates(4));
-    for (const fs::path& f : {short_flat, no_flat}) {
-        SCOPED_TRACE(f.filename().string());
-        expect_clean_failure(
-            run_viewer_no_x(quote(vtp.string()) + " --links " + quote(f.string()) +
-                            " --screenshot " + quote((d / "never.png").string())),
-            f);
-    }
+    expect_bad_links_refused(vtp, m, false);
     // The consistent one gets past reading (to the missing display)
-    EXPECT_EQ(run_viewer_no_x(quote(vtp.string()) + " --links " + quote(good.string()) +
-                              " --screenshot " + quote((d / "never.png").string()))
-                  .status,
-              1);
+    expect_good_links_accepted(vtp, m, false);
     // A good file without any display: one clear line, status 1, no crash
     const RunResult r = run_viewer_no_x(quote(vtp.string()) + " --screenshot " +
                                         quote((d / "never.png").string()));
@@ -1151,48 +594,12 @@ TEST(ViewerBadInput, BadLinksFile) {
 // one clear line, status 2, before any window.
 TEST(ViewerBadInput, BadElementParent) {
     LCTS_REQUIRE_VIEWER();
-    const fs::path d = temp_dir(), vtp = d / "parents.vtp";
+    const fs::path vtp = temp_dir() / "parents.vtp";
     const Mesh m = synthetic_cornell_box();
     write_mesh(vtp, m, Format::vtp);
-    const std::size_t n = m.cells.size();
-    auto parents = [](std::vector<std::string> v, const char* type = "Int32") {
-        std::string a = std::string("<DataArray type=\"") + type +
-                        "\" Name=\"element_parent\" NumberOfTuples=\"" +
-                        std::to_string(v.size()) + "\" format=\"ascii\">";
-        for (const std::string& p : v) a += p + " ";
-        return a + "</DataArray>\n";
-    };
-    const std::vector<std::string> roots(n, "-1");
-    auto with = [&](std::vector<std::pair<std::size_t, std::string>> changes) {
-        std::vector<std::string> v = roots;
-        for (const auto& [e, p] : changes) v[e] = p;
-        return v;
-    };
-    const std::vector<std::pair<std::string, std::string>> bad = {
-        {"short-for-links", parents({"-1", "-1", "-1"})},
-        {"short-for-solution", parents({"-1", "-1", "-1", "-1", "-1"})},
-        {"out-of-range", parents(with({{7, std::to_string(n + 5)}}))},
-        {"below-minus-one", parents(with({{2, "-3"}}))},
-        {"cycle", parents(with({{1, "2"}, {2, "3"}, {3, "1"}}))},
-        {"not-an-id", parents(with({{3, "0.5"}}), "Float32")},
-    };
-    for (const auto& [name, field] : bad) {
-        SCOPED_TRACE(name);
-        const fs::path f = d / ("parents-" + name + ".links.vtp");
-        write_links(f, m, "", field);
-        expect_clean_failure(
-            run_viewer_no_x(quote(vtp.string()) + " --links " + quote(f.string()) +
-                            " --screenshot " + quote((d / "never.png").string())),
-            f);
-    }
-    // A good one (the floor elements children of the light, say) gets past
-    // reading, to the missing display
-    const fs::path good = d / "parents-good.links.vtp";
-    write_links(good, m, "", parents(with({{1, "0"}, {2, "0"}, {3, "1"}, {4, "3"}})));
-    EXPECT_EQ(run_viewer_no_x(quote(vtp.string()) + " --links " + quote(good.string()) +
-                              " --screenshot " + quote((d / "never.png").string()))
-                  .status,
-              1);
+    expect_bad_links_refused(vtp, m, true);
+    // A good one gets past reading, to the missing display
+    expect_good_links_accepted(vtp, m, true);
 }
 
 }  // namespace
