@@ -341,12 +341,13 @@ TEST(ViewerScreenshot, ColourModesLinksAndShaft) {
 // `radiosity solve` on the Cornell box, then the same checks on its picture.
 TEST(ViewerScreenshot, SolvedCornellBox) {
     LCTS_REQUIRE_XVFB();
-    if (run(quote(k_radiosity) + " solve --help").status != 0)
-        GTEST_SKIP() << "`radiosity solve` is not available yet";
+    // With the viewer built, `radiosity` is built too: a missing or broken
+    // solve fails here rather than skipping
+    ASSERT_TRUE(fs::exists(k_radiosity)) << k_radiosity;
     const fs::path scene = fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj";
+    ASSERT_TRUE(fs::exists(scene)) << scene;
     const fs::path vtp = temp_dir() / "solved.vtp", png = temp_dir() / "solved.png";
-    const RunResult s = run(quote(k_radiosity) + " solve " +
-                            (fs::exists(scene) ? quote(scene.string()) : std::string()) +
+    const RunResult s = run(quote(k_radiosity) + " solve " + quote(scene.string()) +
                             " -o " + quote(vtp.string()) + " --stats " +
                             quote((temp_dir() / "solved.json").string()) + " --image " +
                             quote((temp_dir() / "solved-render.png").string()) +
