@@ -1,10 +1,11 @@
 #pragma once
 // The viewer's scene: a radiosity solution drawn with tone-mapped Gouraud
 // shading, element selection, its links, and the shaft of a picked link with
-// what the visibility oracle based the link's answer on (HLCTS cells, shaft
-// candidates).
+// what the visibility oracle based the link's answer on (its cells or
+// primitives, oracle_detail.h).
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -24,6 +25,7 @@
 #include "viewer/camera.h"
 #include "viewer/convex_hull.h"
 #include "viewer/link_selection.h"
+#include "viewer/oracle_detail.h"
 #include "viewer/tone_map.h"
 
 namespace lcts::view {
@@ -66,9 +68,9 @@ class SolutionView {
     /// ancestors receive, drawn thinner. False when unknown.
     bool select_element(long long element_id);
     /// Selects link cell `link` of the links file, shows its two elements, its
-    /// shaft and, when the links file has them, its HLCTS cells (wireframe
-    /// boxes) or shaft candidates (tinted elements). False when out of range
-    /// or there are no links.
+    /// shaft and, when the links file has them, the oracle's details of the
+    /// link (oracle_detail.h: cells as wireframe boxes, primitives as tinted
+    /// elements). False when out of range or there are no links.
     bool select_link(long long link);
     /// Removes selection, links and shaft.
     void clear_selection();
@@ -87,23 +89,26 @@ class SolutionView {
     void toggle_ancestor_links();
     vtkSmartPointer<vtkPolyData> link_lines(const std::vector<vtkIdType>& links) const;
     void set_highlight(const std::vector<std::vector<Point3>>& polygons, vtkIdType link);
-    // Draws the oracle's details of `link`; returns the status line about them.
-    std::string show_oracle_detail(vtkIdType link);
-    std::string show_cut_cells(vtkIdType first, vtkIdType count);
-    std::string show_candidates(vtkIdType first, vtkIdType count);
-    void hide_oracle_detail();
+    // Draws the highlight and shaft of `link` between elements `source` and
+    // `receiver`: the shaft's face count, and whether both elements had a
+    // polygon (an interior element may have none).
+    struct ShaftShown {
+        std::size_t faces = 0;
+        bool both_polygons = false;
+    };
+    ShaftShown show_shaft(vtkIdType link, long long source, long long receiver);
     std::vector<Point3> cell_polygon(vtkIdType cell) const;
     long long element_of_cell(vtkIdType cell) const;
 
     vtkSmartPointer<vtkPolyData> m_solution, m_links, m_display;
     ViewOptions m_options;
+    OracleDetailView m_detail;  // after the data it reads
     ToneMap m_tone;
     double m_auto_exposure = 1.0;
     std::optional<CameraSpec> m_home;
 
     std::unordered_map<long long, vtkIdType> m_cell_of_element;
     LinkIndex m_link_index;
-    std::unordered_map<long long, std::vector<vtkIdType>> m_cells_of_primitive;
     bool m_with_ancestors = true;                   // also show the ancestors' links
     std::vector<vtkIdType> m_shown_links;           // shown link cell → links file cell
     std::vector<vtkIdType> m_shown_ancestor_links;  // the same for the ancestors'
@@ -115,7 +120,6 @@ class SolutionView {
     vtkSmartPointer<vtkPolyDataMapper> m_surface_mapper, m_links_mapper;
     vtkSmartPointer<vtkActor> m_surface, m_links_actor, m_ancestor_links_actor;
     vtkSmartPointer<vtkActor> m_highlight, m_shaft;
-    vtkSmartPointer<vtkActor> m_cut_cells, m_candidates;  // oracle details
     vtkSmartPointer<vtkLookupTable> m_surface_lut, m_links_lut;
     vtkSmartPointer<vtkScalarBarActor> m_surface_bar, m_links_bar;
     std::array<vtkSmartPointer<vtkTextActor>, 3> m_text;  // help, status, info
