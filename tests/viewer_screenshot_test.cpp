@@ -603,4 +603,61 @@ TEST(ViewerBadInput, BadElementParent) {
     expect_good_links_accepted(vtp, m, true);
 }
 
+// Non-finite or out-of-range numbers are refused in one readable line,
+// status 2, before any input is read or window opened.
+TEST(ViewerBadInput, NonFiniteAndOutOfRangeOptions) {
+    LCTS_REQUIRE_VIEWER();
+    const fs::path d = temp_dir(), vtp = d / "options.vtp", png = d / "never.png";
+    write_mesh(vtp, synthetic_cornell_box(), Format::vtp);
+    for (const std::string& bad : std::vector<std::string>{
+             "--gamma nan", "--gamma inf", "--gamma -inf", "--gamma 1e300", "--gamma 0.1",
+             "--gamma ''", "--exposure nan", "--exposure inf", "--exposure -inf",
+             "--exposure 0", "--exposure -2", "--exposure 1e999", "--exposure ''",
+             "--exposure 1e308x", "--max-memory nan", "--max-memory 0",
+             "--max-memory ''"}) {
+        SCOPED_TRACE(bad);
+        const RunResult r = run_viewer_no_x(quote(vtp.string()) + " --screenshot " +
+                                            quote(png.string()) + " " + bad);
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line:\n" << r.err;
+        EXPECT_NE(r.err.find(bad.substr(0, bad.find(' '))), std::string::npos) << r.err;
+        EXPECT_LT(r.err.size(), 160u) << r.err;
+        EXPECT_EQ(r.err.find("17976931348623157"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(png));
+    }
+    // Good values get past the options (to the missing display)
+    EXPECT_EQ(
+        run_viewer_no_x(quote(vtp.string()) + " --screenshot " + quote(png.string()) +
+                        " --gamma 10 --exposure 1e-3 --max-memory 2G")
+            .status,
+        1);
+}
+
+// A screenshot whose estimated memory exceeds the budget is refused with the
+// estimate, before the input is read; within the budget it is taken.
+TEST(ViewerBadInput, ScreenshotOverTheMemoryBudget) {
+    LCTS_REQUIRE_XVFB();
+    const fs::path d = temp_dir(), vtp = d / "memory.vtp", png = d / "memory.png";
+    write_mesh(vtp, synthetic_cornell_box(), Format::vtp);
+    RunResult r =
+        run_viewer_no_x(quote(vtp.string()) + " --screenshot " + quote(png.string()) +
+                        " --size 8192x8192 --max-memory 1G");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_NE(r.err.find("8192x8192"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("5.06 GB"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("1 GB"), std::string::npos) << r.err;
+    // Before reading: a missing solution is not even looked at
+    r = run_viewer_no_x(quote((d / "no-such.vtp").string()) + " --screenshot " +
+                        quote(png.string()) + " --size 4096x4096 --max-memory 100M");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(png));
+    // Within the budget
+    r = run_viewer_x(quote(vtp.string()) + " --screenshot " + quote(png.string()) +
+                     " --size 64x64 --max-memory 100M");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(read_png(png).w, 64);
+}
+
 }  // namespace

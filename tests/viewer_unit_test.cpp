@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -17,6 +19,7 @@
 #include "viewer/convex_hull.h"
 #include "viewer/input.h"
 #include "viewer/link_selection.h"
+#include "viewer/options.h"
 #include "viewer/tone_map.h"
 #include "viewer_test_util.h"
 
@@ -450,6 +453,98 @@ TEST(ViewerInput, BadLinksAreOneLine) {
     EXPECT_EQ(
         lcts::view::element_parents(lcts::view::read_links(d / "parents-good.links.vtp")),
         expected);
+}
+
+// -------------------------------------------------------------- options ---
+
+/// The message parse_finite() throws for `text`, or "" when it accepts it.
+std::string finite_problem(const std::string& text, double lo, double hi,
+                           lcts::view::Bound low = lcts::view::Bound::inclusive) {
+    try {
+        lcts::view::parse_finite(text, lo, hi, low);
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(ViewerOptions, FiniteNumbersOnly) {
+    using lcts::view::Bound;
+    using lcts::view::parse_finite;
+    constexpr double big = std::numeric_limits<double>::max();
+    EXPECT_EQ(parse_finite("2.2", 0.2, 10.0), 2.2);
+    EXPECT_EQ(parse_finite("0.2", 0.2, 10.0), 0.2);
+    EXPECT_EQ(parse_finite("10", 0.2, 10.0), 10.0);
+    EXPECT_EQ(parse_finite("1e-3", 0.0, big, Bound::exclusive), 1e-3);
+    for (const char* bad : {"nan", "NaN", "-nan", "inf", "-inf", "infinity", "1e999",
+                            "-1e999", "", " ", "abc", "2x", "1,5", "0x"}) {
+        SCOPED_TRACE(bad);
+        const std::string p = finite_problem(bad, 0.2, 10.0);
+        EXPECT_NE(p.find("expected a finite number"), npos) << p;
+        EXPECT_EQ(p.find('\n'), npos) << p;
+    }
+    // Range errors name the value and the range in a few digits
+    EXPECT_EQ(finite_problem("0.1", 0.2, 10.0), "0.1 is outside [0.2, 10]");
+    EXPECT_EQ(finite_problem("1e300", 0.2, 10.0), "1e+300 is outside [0.2, 10]");
+    EXPECT_EQ(finite_problem("0", 0.0, big, Bound::exclusive), "0 is not above 0");
+    EXPECT_EQ(finite_problem("-1e308", 0.0, big, Bound::exclusive),
+              "-1e+308 is not above 0");
+    EXPECT_EQ(finite_problem("0", 0.0, 1.0, Bound::exclusive), "0 is outside (0, 1]");
+    // A long text is shortened, never echoed in full
+    const std::string p = finite_problem(std::string(400, '9'), 0.2, 10.0);
+    EXPECT_LT(p.size(), 80u) << p;
+    EXPECT_LT(finite_problem("1" + std::string(300, '0'), 0.2, 10.0).size(), 80u);
+    EXPECT_EQ(lcts::view::readable_number(big), "1.79769e+308");
+}
+
+TEST(ViewerOptions, MemorySizes) {
+    using lcts::view::parse_memory_size;
+    using lcts::view::readable_bytes;
+    EXPECT_EQ(parse_memory_size("100000"), 100000u);
+    EXPECT_EQ(parse_memory_size("512M"), 512ull << 20);
+    EXPECT_EQ(parse_memory_size("2G"), 2ull << 30);
+    EXPECT_EQ(parse_memory_size("2g"), 2ull << 30);
+    EXPECT_EQ(parse_memory_size("1.5GiB"), 3ull << 29);
+    EXPECT_EQ(parse_memory_size("1TB"), 1ull << 40);
+    EXPECT_EQ(parse_memory_size("64K"), 64ull << 10);
+    for (const char* bad :
+         {"", "0", "-5G", "abc", "5X", "nan", "inf", "1e400G", "G", "0.5", "2GG"}) {
+        SCOPED_TRACE(bad);
+        EXPECT_THROW(parse_memory_size(bad), std::invalid_argument);
+    }
+    EXPECT_EQ(readable_bytes(512), "512 B");
+    EXPECT_EQ(readable_bytes(1ull << 30), "1 GB");
+    EXPECT_EQ(readable_bytes(3ull << 29), "1.5 GB");
+    EXPECT_EQ(readable_bytes(5'435'817'984ull), "5.06 GB");
+}
+
+// The estimate grows with the pixels and the multisamples, and puts the
+// 8192 × 8192 screenshot that once died at 5.2 GB near there
+TEST(ViewerOptions, ScreenshotMemoryEstimate) {
+    using lcts::view::screenshot_bytes;
+    EXPECT_EQ(screenshot_bytes(100, 100, 8), 100u * 100u * (8u * 8u + 17u));
+    EXPECT_EQ(screenshot_bytes(100, 100, 1), 100u * 100u * 25u);
+    EXPECT_EQ(screenshot_bytes(100, 100, 0), screenshot_bytes(100, 100, 1));
+    EXPECT_EQ(screenshot_bytes(200, 100, 8), 2 * screenshot_bytes(100, 100, 8));
+    const double big = static_cast<double>(screenshot_bytes(8192, 8192, 8));
+    EXPECT_GT(big, 4.5e9);
+    EXPECT_LT(big, 7e9);
+    // 512 × 512, the default, is small
+    EXPECT_LT(screenshot_bytes(512, 512, 8), 32u << 20);
+}
+
+TEST(ViewerOptions, DefaultBudgetIsAShareOfTheMemory) {
+    const std::uint64_t budget = lcts::view::default_memory_budget();
+    EXPECT_GT(budget, 0u);
+    // At most half of MemTotal (the machine's memory)
+    std::ifstream meminfo("/proc/meminfo");
+    std::string line;
+    unsigned long long total_kb = 0;
+    while (std::getline(meminfo, line))
+        if (std::sscanf(line.c_str(), "MemTotal: %llu kB", &total_kb) == 1) break;
+    if (total_kb > 0) {
+        EXPECT_LE(budget, total_kb * 1024ull / 2);
+    }
 }
 
 }  // namespace

@@ -1,12 +1,15 @@
 // `radiosity-view`: shows a radiosity solution written by `radiosity solve`,
 // interactively or as an offscreen screenshot.
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include <vtkImageData.h>
@@ -19,6 +22,7 @@
 
 #include "viewer/camera.h"
 #include "viewer/input.h"
+#include "viewer/options.h"
 #include "viewer/solution_view.h"
 
 namespace {
@@ -44,6 +48,15 @@ struct Options {
 struct RuntimeFailure : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+
+/// A bad option value, "--option: problem" on one line: exit 2.
+struct OptionError : std::runtime_error {
+    OptionError(const std::string& option, const std::string& problem)
+        : std::runtime_error(option + ": " + problem) {}
+};
+
+/// Multisamples of a screenshot's render window.
+constexpr int k_screenshot_samples = 8;
 
 /// "WxH" with both in [16, 8192].
 std::pair<int, int> parse_size(const std::string& s) {
@@ -81,7 +94,7 @@ void write_atomically(const fs::path& target, const unsigned char* bytes, std::s
 void take_screenshot(lcts::view::SolutionView& view, const Options& opt) {
     vtkNew<vtkRenderWindow> window;
     window->SetOffScreenRendering(1);
-    window->SetMultiSamples(8);
+    window->SetMultiSamples(k_screenshot_samples);
     window->SetSize(opt.width, opt.height);
     window->AddRenderer(view.renderer());
     window->Render();
@@ -185,11 +198,16 @@ int main(int argc, char** argv) {
                    "fx,fy,fz,ax,ay,az,ux,uy,uz,fov (fov: vertical, degrees)");
     app.add_option("--colour,--color", colour_text, "radiosity, level or luminance")
         ->check(CLI::IsMember({"radiosity", "level", "luminance"}));
-    app.add_option("--exposure", opt.view.exposure,
-                   "linear exposure (default: automatic)")
-        ->check(CLI::PositiveNumber);
-    app.add_option("--gamma", opt.view.gamma, "display gamma (default 2.2)")
-        ->check(CLI::Range(0.2, 10.0));
+    std::string exposure_text, gamma_text, memory_text;
+    CLI::Option* exposure =
+        app.add_option("--exposure", exposure_text,
+                       "linear exposure, a finite number > 0 (default: automatic)");
+    CLI::Option* gamma =
+        app.add_option("--gamma", gamma_text, "display gamma in [0.2, 10] (default 2.2)");
+    CLI::Option* max_memory =
+        app.add_option("--max-memory", memory_text,
+                       "memory a screenshot may take, e.g. 512M or 2G (default: half "
+                       "the available memory); larger --size is refused");
     app.add_flag("--edges", opt.view.edges, "draw element edges");
     app.add_flag("--flat", flat, "flat shading (cell radiosity) instead of Gouraud");
     app.add_option("--select", opt.select_element, "select this element_id at start");
@@ -201,6 +219,43 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
         if (!size_text.empty()) std::tie(opt.width, opt.height) = parse_size(size_text);
+        auto number = [](const char* name, const std::string& text, double lo, double hi,
+                         lcts::view::Bound low) {
+            try {
+                return lcts::view::parse_finite(text, lo, hi, low);
+            } catch (const std::invalid_argument& e) {
+                throw OptionError(name, e.what());
+            }
+        };
+        if (exposure->count() > 0)
+            opt.view.exposure =
+                number("--exposure", exposure_text, 0.0,
+                       std::numeric_limits<double>::max(), lcts::view::Bound::exclusive);
+        if (gamma->count() > 0)
+            opt.view.gamma =
+                number("--gamma", gamma_text, 0.2, 10.0, lcts::view::Bound::inclusive);
+        std::uint64_t budget = 0;
+        try {
+            budget = max_memory->count() > 0 ? lcts::view::parse_memory_size(memory_text)
+                                             : lcts::view::default_memory_budget();
+        } catch (const std::invalid_argument& e) {
+            throw OptionError("--max-memory", e.what());
+        }
+        // The screenshot's memory, estimated before anything is read or drawn
+        if (opt.screenshot) {
+            const std::uint64_t need =
+                lcts::view::screenshot_bytes(opt.width, opt.height, k_screenshot_samples);
+            if (need > budget)
+                throw OptionError(
+                    "--size",
+                    "a " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+                        " screenshot needs about " + lcts::view::readable_bytes(need) +
+                        ", more than the memory budget of " +
+                        lcts::view::readable_bytes(budget) +
+                        (max_memory->count() > 0
+                             ? " (--max-memory)"
+                             : " (half the available memory; see --max-memory)"));
+        }
         opt.view.gouraud = !flat;
         static const std::map<std::string, ColourMode> modes = {
             {"radiosity", ColourMode::radiosity},
@@ -213,6 +268,9 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "radiosity-view: %s\nRun with --help for usage.\n",
                      e.what());
+        return 2;
+    } catch (const OptionError& e) {
+        std::fprintf(stderr, "radiosity-view: %s\n", e.what());
         return 2;
     } catch (const lcts::view::ViewerInputError& e) {
         std::fprintf(stderr, "radiosity-view: %s\n", e.what());
