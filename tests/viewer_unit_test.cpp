@@ -14,12 +14,17 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <vtkActor.h>
+#include <vtkMapper.h>
+#include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
 
 #include "viewer/camera.h"
 #include "viewer/convex_hull.h"
 #include "viewer/input.h"
 #include "viewer/link_selection.h"
 #include "viewer/options.h"
+#include "viewer/oracle_detail.h"
 #include "viewer/tone_map.h"
 #include "viewer_test_util.h"
 
@@ -453,6 +458,107 @@ TEST(ViewerInput, BadLinksAreOneLine) {
     EXPECT_EQ(
         lcts::view::element_parents(lcts::view::read_links(d / "parents-good.links.vtp")),
         expected);
+}
+
+// ------------------------------------------------------ oracle details ---
+
+/// The cells of the polydata an actor draws.
+vtkIdType drawn_cells(vtkActor* actor) {
+    auto* data = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInputDataObject(0, 0));
+    return data ? data->GetNumberOfCells() : -1;
+}
+
+/// Adds field data `visibility_method` = `name` to a links file.
+void add_method(vtkPolyData* links, const char* name) {
+    vtkNew<vtkStringArray> method;
+    method->SetName(schema::kVisibilityMethod);
+    method->InsertNextValue(name);
+    links->GetFieldData()->AddArray(method);
+}
+
+// Details are drawn by kind, whatever the oracle's name: cells as 12 edges a
+// box, primitives as their leaf elements, each counted by kind or role.
+TEST(ViewerOracleDetail, CellsAsBoxesByKind) {
+    const Mesh m = synthetic_cornell_box();
+    const auto solution = mesh_polydata(m);
+    const auto links = links_polydata(m, [](vtkPolyData* l) {
+        add_method(l, "some-oracle");
+        // Link l has l + 1 cells: entries [l(l+1)/2, (l+1)(l+2)/2)
+        l->GetCellData()->AddArray(named_array<vtkTypeInt64Array>(
+            schema::kDetailFirst, 1, std::vector<std::int64_t>{0, 1, 3, 6}));
+        l->GetCellData()->AddArray(named_array<vtkIntArray>(
+            schema::kDetailCount, 1, std::vector<int>{1, 2, 3, 4}));
+        std::vector<float> boxes;
+        std::vector<unsigned char> kinds;
+        for (int i = 0; i < 10; ++i) {
+            for (const float v : {0.f, 0.f, 0.f, 1.f + i, 2.f, 3.f}) boxes.push_back(v);
+            kinds.push_back(static_cast<unsigned char>(i % 3));
+        }
+        l->GetFieldData()->AddArray(
+            named_array<vtkFloatArray>(schema::kDetailCellBoxes, 6, boxes));
+        l->GetFieldData()->AddArray(
+            named_array<vtkUnsignedCharArray>(schema::kDetailCellKinds, 1, kinds));
+    });
+    lcts::view::OracleDetailView view(links, solution);
+    EXPECT_EQ(view.kind(), lcts::view::DetailKind::cells);
+    EXPECT_FALSE(view.actor()->GetVisibility());
+    EXPECT_EQ(view.show(0), "some-oracle: 1 cell (1 interior node, 0 leaves, 0 empty)");
+    EXPECT_TRUE(view.actor()->GetVisibility());
+    EXPECT_EQ(drawn_cells(view.actor()), 12);
+    // Entries 6..9: kinds 0, 1, 2, 0
+    EXPECT_EQ(view.show(3), "some-oracle: 4 cells (2 interior nodes, 1 leaf, 1 empty)");
+    EXPECT_EQ(drawn_cells(view.actor()), 48);
+    view.hide();
+    EXPECT_FALSE(view.actor()->GetVisibility());
+}
+
+TEST(ViewerOracleDetail, PrimitivesAsTintedElementsByRole) {
+    const Mesh m = synthetic_cornell_box();
+    auto solution = mesh_polydata(m);
+    // Primitive ids: the patch ids (4 elements a patch, 1 for the light)
+    vtkNew<vtkIntArray> prims;
+    prims->DeepCopy(solution->GetCellData()->GetArray(schema::kPatchId));
+    prims->SetName(schema::kPrimitiveId);
+    solution->GetCellData()->AddArray(prims);
+    const auto links = links_polydata(m, [](vtkPolyData* l) {
+        add_detail_ranges(l);  // one entry a link
+        l->GetCellData()->RemoveArray(schema::kDetailCount);
+        l->GetCellData()->AddArray(named_array<vtkIntArray>(
+            schema::kDetailCount, 1, std::vector<int>{1, 1, 2, 0}));
+        l->GetFieldData()->AddArray(named_array<vtkIntArray>(
+            schema::kDetailPrimitives, 1, std::vector<int>{0, 3, 5, 999}));
+        l->GetFieldData()->AddArray(named_array<vtkUnsignedCharArray>(
+            schema::kDetailPrimitiveRoles, 1, std::vector<unsigned char>{0, 1, 0, 1}));
+    });
+    lcts::view::OracleDetailView view(links, solution);
+    EXPECT_EQ(view.kind(), lcts::view::DetailKind::primitives);
+    EXPECT_EQ(view.show(0), "1 primitive (1 blocker, 0 boundary), 1 element");
+    EXPECT_EQ(drawn_cells(view.actor()), 1);
+    EXPECT_EQ(view.show(1), "1 primitive (0 blockers, 1 boundary), 4 elements");
+    EXPECT_EQ(drawn_cells(view.actor()), 4);
+    // Primitive 999 has no element
+    EXPECT_EQ(view.show(2), "2 primitives (1 blocker, 1 boundary), 4 elements");
+    EXPECT_EQ(view.show(3), "0 primitives (0 blockers, 0 boundary), 0 elements");
+    EXPECT_FALSE(view.actor()->GetVisibility());
+    // Without primitive_id the text says why nothing is tinted
+    lcts::view::OracleDetailView bare(links, mesh_polydata(m));
+    EXPECT_EQ(bare.show(1),
+              "1 primitive (0 blockers, 1 boundary), 0 elements (no primitive_id in the "
+              "solution)");
+}
+
+TEST(ViewerOracleDetail, NoDetails) {
+    const Mesh m = synthetic_cornell_box();
+    const auto solution = mesh_polydata(m);
+    lcts::view::OracleDetailView none(links_polydata(m), solution);
+    EXPECT_EQ(none.kind(), lcts::view::DetailKind::none);
+    EXPECT_EQ(none.show(0), "");
+    const auto kd = links_polydata(m, [](vtkPolyData* l) { add_method(l, "kd"); });
+    lcts::view::OracleDetailView named(kd, solution);
+    EXPECT_EQ(named.show(0), "visibility: kd (no per-link details)");
+    EXPECT_FALSE(named.actor()->GetVisibility());
+    lcts::view::OracleDetailView no_links(nullptr, solution);
+    EXPECT_EQ(no_links.kind(), lcts::view::DetailKind::none);
 }
 
 // -------------------------------------------------------------- options ---
