@@ -3,6 +3,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE LCTS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT LCTS_VIEWER)  # the viewer's unit tests link the viewer's library
+  list(REMOVE_ITEM LCTS_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/viewer_unit_test.cpp)
+endif()
 foreach(source ${LCTS_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
