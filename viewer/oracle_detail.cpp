@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -70,8 +71,9 @@ void append_box(const double b[6], const unsigned char rgb[3], vtkPoints* points
 
 }  // namespace
 
-OracleDetailView::OracleDetailView(vtkPolyData* links, vtkPolyData* solution)
-    : m_links(links), m_solution(solution) {
+OracleDetailView::OracleDetailView(vtkSmartPointer<vtkPolyData> links,
+                                   vtkSmartPointer<vtkPolyData> solution)
+    : m_links(std::move(links)), m_solution(std::move(solution)) {
     vtkFieldData* fd = m_links ? m_links->GetFieldData() : nullptr;
     if (fd != nullptr) {
         if (auto* method = vtkStringArray::SafeDownCast(

@@ -26,9 +26,9 @@ class OracleDetailView {
   public:
     /// `links` satisfies read_links() or is null (no details); `solution`
     /// (read_solution()) gives the elements of primitives through its
-    /// `primitive_id`. Both are shared, not copied, and must outlive the
-    /// view.
-    OracleDetailView(vtkPolyData* links, vtkPolyData* solution);
+    /// `primitive_id`. Both are shared, not copied.
+    OracleDetailView(vtkSmartPointer<vtkPolyData> links,
+                     vtkSmartPointer<vtkPolyData> solution);
 
     DetailKind kind() const { return m_kind; }
     /// The actor drawing the details (hidden until show()); not pickable.
@@ -44,8 +44,7 @@ class OracleDetailView {
     void hide();
 
   private:
-    vtkPolyData* m_links;
-    vtkPolyData* m_solution;
+    vtkSmartPointer<vtkPolyData> m_links, m_solution;
     DetailKind m_kind = DetailKind::none;
     std::string m_method;  // visibility_method, "" when absent
     // The link's range [first, first + count) in the entries, the entries

@@ -102,7 +102,7 @@ class SolutionView {
 
     vtkSmartPointer<vtkPolyData> m_solution, m_links, m_display;
     ViewOptions m_options;
-    OracleDetailView m_detail;  // after the data it reads
+    OracleDetailView m_detail;  // shares m_links and m_solution
     ToneMap m_tone;
     double m_auto_exposure = 1.0;
     std::optional<CameraSpec> m_home;
