@@ -439,7 +439,7 @@ inline std::vector<fs::path> write_bad_solutions(const fs::path& d, const Mesh& 
     }
     write_mesh(truncated, m, Format::vtp);
     fs::resize_file(truncated, fs::file_size(truncated) / 2);
-    // A legacy file that ends inside its POINTS
+    // A legacy file cut short
     write_mesh(truncated_vtk, m, Format::legacy);
     fs::resize_file(truncated_vtk, fs::file_size(truncated_vtk) / 8);
     write_mesh(no_rad, m, Format::vtu, false);

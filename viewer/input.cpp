@@ -71,6 +71,11 @@ class CapturingOutputWindow : public vtkOutputWindow {
 };
 vtkStandardNewMacro(CapturingOutputWindow);
 
+/// An array name in a message: 'name'.
+std::string quoted(const char* name) {
+    return std::string("'") + name + "'";
+}
+
 std::string lower_extension(const std::filesystem::path& file) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -211,7 +216,7 @@ vtkDataArray* cell_array(const std::filesystem::path& file, vtkPolyData* data,
 void check_hierarchy(const std::filesystem::path& file, vtkPolyData* data) {
     vtkDataArray* a = data->GetFieldData()->GetArray(schema::kElementParent);
     if (a == nullptr) return;
-    const std::string name = "field-data array 'element_parent'";
+    const std::string name = "field-data array " + quoted(schema::kElementParent);
     if (a->GetNumberOfComponents() != 1 || a->GetNumberOfTuples() == 0)
         throw ViewerInputError(file, name +
                                          " must have 1 component and one tuple per "
@@ -272,10 +277,9 @@ vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
     if (vtkDataArray* p = data->GetPointData()->GetArray(schema::kRadiosity)) {
         if (p->GetNumberOfComponents() != 3 ||
             p->GetNumberOfTuples() != data->GetNumberOfPoints())
-            throw ViewerInputError(
-                file,
-                "point-data array 'radiosity' must have 3 components and "
-                "one tuple per point");
+            throw ViewerInputError(file,
+                                   "point-data array " + quoted(schema::kRadiosity) +
+                                       " must have 3 components and one tuple per point");
     }
     return data;
 }
@@ -298,12 +302,12 @@ void check_links_match(const std::filesystem::path& links_file, vtkPolyData* lin
     for (vtkIdType c = 0; c < solution->GetNumberOfCells(); ++c) {
         const double id = ids ? ids->GetComponent(c, 0) : static_cast<double>(c);
         if (!(id >= 0 && id < static_cast<double>(parent->GetNumberOfTuples())))
-            throw ViewerInputError(links_file,
-                                   "field-data array 'element_parent' has " +
-                                       std::to_string(parent->GetNumberOfTuples()) +
-                                       " entries but the solution has element " +
-                                       std::to_string(static_cast<long long>(id)) +
-                                       " (links of another solution?)");
+            throw ViewerInputError(
+                links_file, "field-data array " + quoted(schema::kElementParent) +
+                                " has " + std::to_string(parent->GetNumberOfTuples()) +
+                                " entries but the solution has element " +
+                                std::to_string(static_cast<long long>(id)) +
+                                " (links of another solution?)");
     }
 }
 
@@ -317,16 +321,19 @@ vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file) {
     vtkDataArray* first = cell_array(file, data, schema::kDetailFirst, 1, false);
     vtkDataArray* count = cell_array(file, data, schema::kDetailCount, 1, false);
     if ((first == nullptr) != (count == nullptr))
-        throw ViewerInputError(file, "has only one of 'oracle_first' and 'oracle_count'");
+        throw ViewerInputError(file, "has only one of " + quoted(schema::kDetailFirst) +
+                                         " and " + quoted(schema::kDetailCount));
     if (first == nullptr) return data;
-    // The ranges must lie in the one flat array of the oracle
+    // The ranges must lie in the one flat array of the details' kind
     vtkFieldData* fd = data->GetFieldData();
     vtkDataArray* cells = fd->GetArray(schema::kDetailCellBoxes);
     vtkDataArray* candidates = fd->GetArray(schema::kDetailPrimitives);
     if ((cells == nullptr) == (candidates == nullptr))
         throw ViewerInputError(file,
-                               "'oracle_first' needs exactly one of the field-data "
-                               "arrays 'hlcts_cells' and 'shaft_candidates'");
+                               quoted(schema::kDetailFirst) +
+                                   " needs exactly one of the field-data arrays " +
+                                   quoted(schema::kDetailCellBoxes) + " (cells) and " +
+                                   quoted(schema::kDetailPrimitives) + " (primitives)");
     vtkDataArray* flat = cells ? cells : candidates;
     if (flat->GetNumberOfComponents() != (cells ? 6 : 1))
         throw ViewerInputError(file, std::string("field-data array '") + flat->GetName() +
@@ -344,10 +351,10 @@ vtkSmartPointer<vtkPolyData> read_links(const std::filesystem::path& file) {
     for (vtkIdType l = 0; l < data->GetNumberOfCells(); ++l) {
         const double f = first->GetComponent(l, 0), n = count->GetComponent(l, 0);
         if (!(f >= 0 && n >= 0 && f + n <= size))
-            throw ViewerInputError(file, "link " + std::to_string(l) +
-                                             ": 'oracle_first'/'oracle_count' lie "
-                                             "outside '" +
-                                             flat->GetName() + "'");
+            throw ViewerInputError(file, "link " + std::to_string(l) + ": " +
+                                             quoted(schema::kDetailFirst) + "/" +
+                                             quoted(schema::kDetailCount) +
+                                             " lie outside " + quoted(flat->GetName()));
     }
     return data;
 }
