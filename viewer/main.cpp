@@ -58,6 +58,22 @@ struct OptionError : std::runtime_error {
 /// Multisamples of a screenshot's render window.
 constexpr int k_screenshot_samples = 8;
 
+/// Refuses a screenshot whose estimated memory exceeds `budget` (given by
+/// --max-memory when `explicit_budget`), before anything is read or drawn.
+void check_screenshot_memory(const Options& opt, std::uint64_t budget,
+                             bool explicit_budget) {
+    const std::uint64_t need =
+        lcts::view::screenshot_bytes(opt.width, opt.height, k_screenshot_samples);
+    if (need <= budget) return;
+    throw OptionError(
+        "--size",
+        "a " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+            " screenshot needs about " + lcts::view::readable_bytes(need) +
+            ", more than the memory budget of " + lcts::view::readable_bytes(budget) +
+            (explicit_budget ? " (--max-memory)"
+                             : " (half the available memory; see --max-memory)"));
+}
+
 /// "WxH" with both in [16, 8192].
 std::pair<int, int> parse_size(const std::string& s) {
     int w = 0, h = 0;
@@ -241,21 +257,7 @@ int main(int argc, char** argv) {
         } catch (const std::invalid_argument& e) {
             throw OptionError("--max-memory", e.what());
         }
-        // The screenshot's memory, estimated before anything is read or drawn
-        if (opt.screenshot) {
-            const std::uint64_t need =
-                lcts::view::screenshot_bytes(opt.width, opt.height, k_screenshot_samples);
-            if (need > budget)
-                throw OptionError(
-                    "--size",
-                    "a " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
-                        " screenshot needs about " + lcts::view::readable_bytes(need) +
-                        ", more than the memory budget of " +
-                        lcts::view::readable_bytes(budget) +
-                        (max_memory->count() > 0
-                             ? " (--max-memory)"
-                             : " (half the available memory; see --max-memory)"));
-        }
+        if (opt.screenshot) check_screenshot_memory(opt, budget, max_memory->count() > 0);
         opt.view.gouraud = !flat;
         static const std::map<std::string, ColourMode> modes = {
             {"radiosity", ColourMode::radiosity},
