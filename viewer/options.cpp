@@ -21,6 +21,26 @@ std::string quoted(const std::string& text) {
            " characters)";
 }
 
+/// The first number in `file`, or 0 when unreadable (or "max").
+std::uint64_t number_in(const char* file) {
+    std::ifstream in(file);
+    unsigned long long v = 0;
+    return in >> v ? v : 0;
+}
+
+/// Memory the process's control group may still take: its limit less its
+/// usage; 0 when there is no limit (or it cannot be read).
+std::uint64_t cgroup_memory_left() {
+    std::uint64_t limit = number_in("/sys/fs/cgroup/memory.max");
+    std::uint64_t used = number_in("/sys/fs/cgroup/memory.current");
+    if (limit == 0) {
+        limit = number_in("/sys/fs/cgroup/memory/memory.limit_in_bytes");
+        used = number_in("/sys/fs/cgroup/memory/memory.usage_in_bytes");
+    }
+    if (limit == 0 || limit >= (1ull << 60)) return 0;  // none ("max" or huge)
+    return limit > used ? limit - used : 1;
+}
+
 }  // namespace
 
 std::string readable_number(double x) {
@@ -96,17 +116,26 @@ std::uint64_t screenshot_bytes(int width, int height, int samples) {
 }
 
 std::uint64_t default_memory_budget() {
+    std::uint64_t available = 0;
     std::ifstream meminfo("/proc/meminfo");
     std::string line;
     while (std::getline(meminfo, line)) {
         unsigned long long kb = 0;
-        if (std::sscanf(line.c_str(), "MemAvailable: %llu kB", &kb) == 1 && kb > 0)
-            return kb * 1024ull / 2;
+        if (std::sscanf(line.c_str(), "MemAvailable: %llu kB", &kb) == 1 && kb > 0) {
+            available = kb * 1024ull;
+            break;
+        }
     }
-    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-    if (pages > 0 && page > 0)
-        return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) / 2;
-    return 2ull << 30;
+    if (available == 0) {
+        const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+        if (pages > 0 && page > 0)
+            available =
+                static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
+    }
+    // A memory limit of the process's control group (v2, else v1) may be lower
+    if (const auto limit = cgroup_memory_left(); limit > 0 && limit < available)
+        available = limit;
+    return available > 0 ? available / 2 : 2ull << 30;
 }
 
 }  // namespace lcts::view

@@ -38,8 +38,9 @@ std::uint64_t parse_memory_size(const std::string& text);
 std::uint64_t screenshot_bytes(int width, int height, int samples);
 
 /// The default memory budget of one run: half the memory available now
-/// (MemAvailable of /proc/meminfo), else half the physical memory
-/// (sysconf), else 2 GiB.
+/// (MemAvailable of /proc/meminfo, else the physical memory from sysconf;
+/// less when the process's control group has a lower memory limit left),
+/// else 2 GiB.
 std::uint64_t default_memory_budget();
 
 }  // namespace lcts::view
