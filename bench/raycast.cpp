@@ -30,7 +30,7 @@
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
 #include "lcts/traverse/traverse.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
 #include "lcts/util/timer.h"
 #include "lcts/visibility/embree_scene.h"
 
@@ -484,12 +484,7 @@ int main(int argc, char** argv) {
     }
 
     try {
-        write_file_atomically(opt.out, [&](const fs::path& tmp) {
-            std::ofstream f(tmp);
-            f << md.str();
-            f.close();
-            if (!f) throw std::runtime_error("cannot write " + tmp.string());
-        });
+        write_file_atomically(opt.out, md.str());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_raycast: %s\n", e.what());
         return 1;

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "lcts/traverse/traverse.h"
-#include "lcts/util/atomic_file.h"
 #include "radiosity/exposure.h"
 
 namespace radiosity {
@@ -143,11 +142,6 @@ double solution_exposure(const Solution& sol, const LeafMesh& mesh) {
         }
     }
     return auto_exposure(std::move(lum_area));
-}
-
-void write_png_atomically(const std::filesystem::path& path, const lcts::Image& image) {
-    lcts::write_file_atomically(
-        path, [&](const std::filesystem::path& tmp) { lcts::write_png(tmp, image); });
 }
 
 }  // namespace radiosity

@@ -1,8 +1,6 @@
 #pragma once
 // A picture of a solution from the scene's camera, by ray casting.
 
-#include <filesystem>
-
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/render/image.h"
 #include "lcts/scene/scene.h"
@@ -24,8 +22,5 @@ lcts::Image render_solution(const lcts::Scene& scene, const Solution& sol,
 /// The exposure of radiosity/exposure.h for the solution's leaves: their
 /// luminance weighted by area, leaves that emit left out.
 double solution_exposure(const Solution& sol, const LeafMesh& mesh);
-
-/// Writes the image as PNG via a temporary file and rename.
-void write_png_atomically(const std::filesystem::path& path, const lcts::Image& image);
 
 }  // namespace radiosity

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
 #include "lcts/visibility/oracle.h"
 #include "radiosity/file_schema.h"
 
@@ -26,16 +26,17 @@ namespace {
 
 using lcts::Vec3;
 
-void write_polydata(const std::filesystem::path& path, vtkPolyData* data) {
-    lcts::write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-        vtkNew<vtkXMLPolyDataWriter> writer;
-        writer->SetFileName(tmp.string().c_str());
-        writer->SetInputData(data);
-        writer->SetDataModeToAppended();
-        writer->SetCompressorTypeToZLib();
-        if (writer->Write() != 1)
-            throw std::runtime_error("cannot write VTK file " + path.string());
-    });
+// The VTK XML PolyData file of `data`, made in memory (the caller writes it
+// with every write checked).
+std::string polydata_bytes(vtkPolyData* data) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetWriteToOutputString(true);
+    writer->SetInputData(data);
+    writer->SetDataModeToAppended();
+    writer->SetCompressorTypeToZLib();
+    if (writer->Write() != 1 || writer->GetErrorCode() != 0)
+        throw std::runtime_error("cannot encode a VTK PolyData file");
+    return writer->GetOutputString();
 }
 
 vtkNew<vtkFloatArray> float_array(const char* name, int components, vtkIdType n) {
@@ -131,8 +132,8 @@ void add_link_details(vtkPolyData* data, const Solution& sol) {
 
 }  // namespace
 
-void write_vtp(const std::filesystem::path& path, const Solution& sol,
-               const LeafMesh& mesh, const std::optional<lcts::Camera>& camera) {
+std::string solution_vtp(const Solution& sol, const LeafMesh& mesh,
+                         const std::optional<lcts::Camera>& camera) {
     vtkNew<vtkPoints> points;
     points->SetDataTypeToFloat();
     points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.points.size()));
@@ -193,10 +194,10 @@ void write_vtp(const std::filesystem::path& path, const Solution& sol,
         cam->SetComponent(0, 9, camera->angle);
         data->GetFieldData()->AddArray(cam);
     }
-    write_polydata(path, data);
+    return polydata_bytes(data);
 }
 
-void write_links_vtp(const std::filesystem::path& path, const Solution& sol) {
+std::string links_vtp(const Solution& sol) {
     std::size_t count = 0;
     for (const auto& l : sol.links) count += l.size();
     const auto n = static_cast<vtkIdType>(count);
@@ -258,7 +259,16 @@ void write_links_vtp(const std::filesystem::path& path, const Solution& sol) {
         parent->SetValue(static_cast<vtkIdType>(e), sol.elements[e].parent);
     data->GetFieldData()->AddArray(parent);
     add_link_details(data, sol);
-    write_polydata(path, data);
+    return polydata_bytes(data);
+}
+
+void write_vtp(const std::filesystem::path& path, const Solution& sol,
+               const LeafMesh& mesh, const std::optional<lcts::Camera>& camera) {
+    lcts::write_file_atomically(path, solution_vtp(sol, mesh, camera));
+}
+
+void write_links_vtp(const std::filesystem::path& path, const Solution& sol) {
+    lcts::write_file_atomically(path, links_vtp(sol));
 }
 
 }  // namespace radiosity

@@ -1,9 +1,11 @@
 // `radiosity scene room --boxes N --seed S -o OUT.obj`: writes generated scenes.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "lcts/scene/error.h"
+#include "lcts/util/output_files.h"
 #include "radiosity/cmd/commands.h"
 #include "scenes/lit/lit_spd.h"
 #include "scenes/room/room.h"
@@ -21,6 +23,13 @@ struct LitSpdOptions {
     int size = 0;  // 0: the scene's default size
     std::string output;
 };
+
+// The OBJ and the MTL written beside it.
+void check_scene_outputs(const std::string& obj) {
+    std::filesystem::path mtl = obj;
+    mtl.replace_extension(".mtl");
+    lcts::check_output_paths({{"-o", obj}, {"its MTL", mtl}}, {});
+}
 
 }  // namespace
 
@@ -41,6 +50,7 @@ void add_scene_command(CLI::App& app) {
                      "Output OBJ file (the MTL goes beside it)")
         ->required();
     room_cmd->callback([room] {
+        check_scene_outputs(room->output);
         lcts::scenes::write_room(room->params, room->output);
         std::cerr << "wrote " << room->output << " ("
                   << lcts::scenes::room_polygon_count(room->params) << " polygons)\n";
@@ -65,6 +75,7 @@ void add_scene_command(CLI::App& app) {
         if (size < lcts::spd::min_size(*scene) || size > lcts::spd::max_size(*scene))
             throw lcts::InputError("", 0,
                                    "--size " + std::to_string(size) + " is out of range");
+        check_scene_outputs(lit->output);
         lcts::scenes::write_lit_spd(*scene, size, lit->output);
         std::cerr << "wrote " << lit->output << '\n';
     });

@@ -1,11 +1,12 @@
 // `radiosity spd NAME [--size SF] [-o OUT.nff]`: writes an SPD scene as NFF.
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include "lcts/scene/error.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
 #include "radiosity/cmd/commands.h"
 #include "scenes/spd/spd.h"
 
@@ -14,8 +15,8 @@ namespace {
 
 struct SpdOptions {
     std::string name;
-    int size = 0;  // 0: the scene's default size
-    std::string output;
+    int size = 0;                       // 0: the scene's default size
+    std::optional<std::string> output;  // none: standard output
 };
 
 std::string scene_list() {
@@ -38,18 +39,15 @@ void run_spd(const SpdOptions& opt) {
                                    " must be in [" +
                                    std::to_string(lcts::spd::min_size(*scene)) + ", " +
                                    std::to_string(lcts::spd::max_size(*scene)) + "]");
-    if (opt.output.empty()) {
+    if (!opt.output) {
         lcts::spd::write_spd(*scene, size, std::cout);
         std::cout.flush();
         return;
     }
-    lcts::write_file_atomically(opt.output, [&](const std::filesystem::path& tmp) {
-        std::ofstream out(tmp, std::ios::binary);
-        if (!out) throw lcts::InputError(tmp.string(), 0, "cannot open for writing");
-        lcts::spd::write_spd(*scene, size, out);
-        out.flush();
-        if (!out) throw lcts::InputError(tmp.string(), 0, "write failed");
-    });
+    lcts::check_output_paths({{"-o", *opt.output}}, {});
+    std::ostringstream out;
+    lcts::spd::write_spd(*scene, size, out);
+    lcts::write_file_atomically(*opt.output, out.str());
 }
 
 }  // namespace

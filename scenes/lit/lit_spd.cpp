@@ -1,13 +1,12 @@
 #include "scenes/lit/lit_spd.h"
 
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "lcts/scene/load.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
 
 namespace lcts::scenes {
 
@@ -49,9 +48,11 @@ void write_lit_spd(spd::SpdScene scene, int size, const std::filesystem::path& o
 
     std::filesystem::path mtl_path = obj_path;
     mtl_path.replace_extension(".mtl");
+    // The OBJ and its MTL are committed together.
+    OutputFiles files;
     std::map<std::uint32_t, std::string> material_names;
-    write_file_atomically(mtl_path, [&](const std::filesystem::path& tmp) {
-        std::ofstream out(tmp);
+    {
+        std::ostringstream out;
         out << "# Materials of SPD " << name << " (size " << size
             << "): NFF colour x Kd as diffuse reflectance; an added area light.\n";
         for (std::uint32_t p : faces) {
@@ -64,10 +65,10 @@ void write_lit_spd(spd::SpdScene scene, int size, const std::filesystem::path& o
                 << "\n\n";
         }
         out << "newmtl light\nKd 0.5 0.5 0.5\nKe 30 30 30\n";
-        if (!out) throw std::runtime_error("cannot write " + mtl_path.string());
-    });
-    write_file_atomically(obj_path, [&](const std::filesystem::path& tmp) {
-        std::ofstream out(tmp);
+        files.stage(mtl_path, out.str());
+    }
+    {
+        std::ostringstream out;
         out.precision(9);
         out << "# SPD " << name << " (size " << size << ") with an area light; "
             << faces.size() + 1 << " polygons.\n";
@@ -99,8 +100,9 @@ void write_lit_spd(spd::SpdScene scene, int size, const std::filesystem::path& o
             out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
         out << "usemtl light\nf " << next << ' ' << next + 1 << ' ' << next + 2 << ' '
             << next + 3 << '\n';
-        if (!out) throw std::runtime_error("cannot write " + obj_path.string());
-    });
+        files.stage(obj_path, out.str());
+    }
+    files.commit();
 }
 
 }  // namespace lcts::scenes

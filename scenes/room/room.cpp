@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -11,7 +10,7 @@
 #include <vector>
 
 #include "lcts/geometry/vec.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
 
 namespace lcts::scenes {
 namespace {
@@ -187,14 +186,16 @@ void write_room(const RoomParams& params, const std::filesystem::path& obj_path)
     const Room room = build_room(params);
     std::filesystem::path mtl_path = obj_path;
     mtl_path.replace_extension(".mtl");
+    // The OBJ and its MTL are committed together.
+    OutputFiles files;
 
-    write_file_atomically(mtl_path, [&](const std::filesystem::path& tmp) {
-        std::ofstream out(tmp);
+    {
+        std::ostringstream out;
         write_mtl(out);
-        if (!out) throw std::runtime_error("cannot write " + mtl_path.string());
-    });
-    write_file_atomically(obj_path, [&](const std::filesystem::path& tmp) {
-        std::ofstream out(tmp);
+        files.stage(mtl_path, out.str());
+    }
+    {
+        std::ostringstream out;
         out.precision(7);
         out << "# Cluttered room: " << params.boxes << " objects, seed " << params.seed
             << ", " << room.quads.size() << " polygons.\n";
@@ -215,8 +216,9 @@ void write_room(const RoomParams& params, const std::filesystem::path& obj_path)
             const size_t b = 4 * i + 1;
             out << "f " << b << ' ' << b + 1 << ' ' << b + 2 << ' ' << b + 3 << '\n';
         }
-        if (!out) throw std::runtime_error("cannot write " + obj_path.string());
-    });
+        files.stage(obj_path, out.str());
+    }
+    files.commit();
 }
 
 }  // namespace lcts::scenes

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lcts/util/output_files.h"
+
 // stb's writer is compiled here with internal linkage, so another translation
 // unit of the program may include its own copy without clashing.
 #define STB_IMAGE_WRITE_STATIC
@@ -37,13 +39,23 @@ std::vector<unsigned char> to_srgb8(const Image& image) {
     return bytes;
 }
 
-void write_png(const std::filesystem::path& path, const Image& image) {
+std::string encode_png(const Image& image) {
     if (image.width <= 0 || image.height <= 0)
         throw std::runtime_error("write_png: empty image");
-    const std::vector<unsigned char> bytes = to_srgb8(image);
-    if (!stbi_write_png(path.string().c_str(), image.width, image.height, 3, bytes.data(),
-                        image.width * 3))
-        throw std::runtime_error("cannot write PNG file " + path.string());
+    const std::vector<unsigned char> pixels = to_srgb8(image);
+    std::string out;
+    auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                                   static_cast<std::size_t>(size));
+    };
+    if (!stbi_write_png_to_func(append, &out, image.width, image.height, 3, pixels.data(),
+                                image.width * 3))
+        throw std::runtime_error("cannot encode a PNG image");
+    return out;
+}
+
+void write_png(const std::filesystem::path& path, const Image& image) {
+    write_file_atomically(path, encode_png(image));
 }
 
 }  // namespace lcts

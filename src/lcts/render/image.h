@@ -2,6 +2,7 @@
 // A linear-RGB float image and its PNG writer (8-bit sRGB, via stb_image_write).
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "lcts/geometry/vec.h"
@@ -31,10 +32,13 @@ unsigned char to_srgb8(float linear);
 /// The image as interleaved 8-bit sRGB bytes (3 per pixel, row 0 first).
 std::vector<unsigned char> to_srgb8(const Image& image);
 
-/// Writes `image` as an 8-bit RGB PNG to `path` directly (no temporary file;
-/// callers wanting atomic replacement wrap this in write_file_atomically).
-/// Throws std::runtime_error when the file cannot be written or the image is
-/// empty.
+/// The bytes of `image` as an 8-bit RGB PNG file. Throws std::runtime_error for
+/// an empty image.
+std::string encode_png(const Image& image);
+
+/// Writes `image` as a PNG to `path` through a checked, synced temporary and a
+/// rename (lcts::write_file_atomically). Throws std::runtime_error when the
+/// image is empty or the file cannot be written.
 void write_png(const std::filesystem::path& path, const Image& image);
 
 }  // namespace lcts
