@@ -19,6 +19,8 @@
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "lcts/util/memory.h"
+#include "lcts/util/numbers.h"
 #include "viewer/camera.h"
 #include "viewer/convex_hull.h"
 #include "viewer/input.h"
@@ -565,9 +567,9 @@ TEST(ViewerOracleDetail, NoDetails) {
 
 /// The message parse_finite() throws for `text`, or "" when it accepts it.
 std::string finite_problem(const std::string& text, double lo, double hi,
-                           lcts::view::Bound low = lcts::view::Bound::inclusive) {
+                           lcts::Bound low = lcts::Bound::inclusive) {
     try {
-        lcts::view::parse_finite(text, lo, hi, low);
+        lcts::parse_finite(text, lo, hi, low);
     } catch (const std::invalid_argument& e) {
         return e.what();
     }
@@ -575,8 +577,8 @@ std::string finite_problem(const std::string& text, double lo, double hi,
 }
 
 TEST(ViewerOptions, FiniteNumbersOnly) {
-    using lcts::view::Bound;
-    using lcts::view::parse_finite;
+    using lcts::Bound;
+    using lcts::parse_finite;
     constexpr double big = std::numeric_limits<double>::max();
     EXPECT_EQ(parse_finite("2.2", 0.2, 10.0), 2.2);
     EXPECT_EQ(parse_finite("0.2", 0.2, 10.0), 0.2);
@@ -600,12 +602,12 @@ TEST(ViewerOptions, FiniteNumbersOnly) {
     const std::string p = finite_problem(std::string(400, '9'), 0.2, 10.0);
     EXPECT_LT(p.size(), 80u) << p;
     EXPECT_LT(finite_problem("1" + std::string(300, '0'), 0.2, 10.0).size(), 80u);
-    EXPECT_EQ(lcts::view::readable_number(big), "1.79769e+308");
+    EXPECT_EQ(lcts::readable_number(big), "1.79769e+308");
 }
 
 TEST(ViewerOptions, MemorySizes) {
-    using lcts::view::parse_memory_size;
-    using lcts::view::readable_bytes;
+    using lcts::parse_memory_size;
+    using lcts::readable_bytes;
     EXPECT_EQ(parse_memory_size("100000"), 100000u);
     EXPECT_EQ(parse_memory_size("512M"), 512ull << 20);
     EXPECT_EQ(parse_memory_size("2G"), 2ull << 30);
@@ -640,7 +642,7 @@ TEST(ViewerOptions, ScreenshotMemoryEstimate) {
 }
 
 TEST(ViewerOptions, DefaultBudgetIsAShareOfTheMemory) {
-    const std::uint64_t budget = lcts::view::default_memory_budget();
+    const std::uint64_t budget = lcts::default_memory_budget();
     EXPECT_GT(budget, 0u);
     // At most half of MemTotal (the machine's memory)
     std::ifstream meminfo("/proc/meminfo");

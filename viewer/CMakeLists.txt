@@ -4,9 +4,9 @@ file(GLOB VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM VIEWER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(radiosity_view_lib STATIC ${VIEWER_SOURCES})
 # Headers as "viewer/NAME.h"; the file schema and exposure rule from radiosity/
-# (dependency-free headers only).
+# (dependency-free headers only); liblcts for its utilities (numbers, memory).
 target_include_directories(radiosity_view_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(radiosity_view_lib PUBLIC ${VTK_LIBRARIES}
+target_link_libraries(radiosity_view_lib PUBLIC lcts ${VTK_LIBRARIES}
   PRIVATE lcts_warnings lcts_flags)
 
 add_executable(radiosity-view main.cpp)

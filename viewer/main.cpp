@@ -20,6 +20,8 @@
 #include <vtkWindowToImageFilter.h>
 #include <CLI/CLI.hpp>
 
+#include "lcts/util/memory.h"
+#include "lcts/util/numbers.h"
 #include "viewer/camera.h"
 #include "viewer/input.h"
 #include "viewer/options.h"
@@ -68,8 +70,8 @@ void check_screenshot_memory(const Options& opt, std::uint64_t budget,
     throw OptionError(
         "--size",
         "a " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
-            " screenshot needs about " + lcts::view::readable_bytes(need) +
-            ", more than the memory budget of " + lcts::view::readable_bytes(budget) +
+            " screenshot needs about " + lcts::readable_bytes(need) +
+            ", more than the memory budget of " + lcts::readable_bytes(budget) +
             (explicit_budget ? " (--max-memory)"
                              : " (half the available memory; see --max-memory)"));
 }
@@ -236,9 +238,9 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
         if (!size_text.empty()) std::tie(opt.width, opt.height) = parse_size(size_text);
         auto number = [](const char* name, const std::string& text, double lo, double hi,
-                         lcts::view::Bound low) {
+                         lcts::Bound low) {
             try {
-                return lcts::view::parse_finite(text, lo, hi, low);
+                return lcts::parse_finite(text, lo, hi, low);
             } catch (const std::invalid_argument& e) {
                 throw OptionError(name, e.what());
             }
@@ -246,14 +248,14 @@ int main(int argc, char** argv) {
         if (exposure->count() > 0)
             opt.view.exposure =
                 number("--exposure", exposure_text, 0.0,
-                       std::numeric_limits<double>::max(), lcts::view::Bound::exclusive);
+                       std::numeric_limits<double>::max(), lcts::Bound::exclusive);
         if (gamma->count() > 0)
             opt.view.gamma =
-                number("--gamma", gamma_text, 0.2, 10.0, lcts::view::Bound::inclusive);
+                number("--gamma", gamma_text, 0.2, 10.0, lcts::Bound::inclusive);
         std::uint64_t budget = 0;
         try {
-            budget = max_memory->count() > 0 ? lcts::view::parse_memory_size(memory_text)
-                                             : lcts::view::default_memory_budget();
+            budget = max_memory->count() > 0 ? lcts::parse_memory_size(memory_text)
+                                             : lcts::default_memory_budget();
         } catch (const std::invalid_argument& e) {
             throw OptionError("--max-memory", e.what());
         }
