@@ -82,13 +82,13 @@ EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
     return out;
 }
 
-lcts::OracleCounters LinkEvaluator::counters() {
+lcts::OracleCounters LinkEvaluator::counters() const {
     lcts::OracleCounters sum;
     m_counters.combine_each([&](const lcts::OracleCounters& c) { sum += c; });
     return sum;
 }
 
-double LinkEvaluator::visibility_seconds() {
+double LinkEvaluator::visibility_seconds() const {
     double sum = 0.0;
     m_vis_seconds.combine_each([&](double s) { sum += s; });
     return sum;

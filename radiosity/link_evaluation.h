@@ -40,18 +40,19 @@ class LinkEvaluator {
     EvaluatedLink evaluate(std::uint32_t r, std::uint32_t s,
                            const lcts::OracleState* parent);
 
-    /// The oracle's work so far, summed over threads.
-    lcts::OracleCounters counters();
+    /// The oracle's work so far, summed over threads (call between parallel
+    /// phases).
+    lcts::OracleCounters counters() const;
     /// Seconds spent in the oracle so far, summed over threads.
-    double visibility_seconds();
+    double visibility_seconds() const;
 
   private:
     const Solution& m_sol;
     const SolverParams& m_params;
     const lcts::VisibilityOracle& m_oracle;
     double m_min_area, m_plane_tol;
-    tbb::combinable<lcts::OracleCounters> m_counters;
-    tbb::combinable<double> m_vis_seconds;
+    mutable tbb::combinable<lcts::OracleCounters> m_counters;
+    mutable tbb::combinable<double> m_vis_seconds;
 };
 
 }  // namespace radiosity

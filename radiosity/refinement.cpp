@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 
+#include "lcts/util/progress.h"
 #include "radiosity/elements.h"
 #include "radiosity/parallel_each.h"
 
@@ -20,10 +21,57 @@ Refinement::Refinement(Solution& sol, const SolverParams& params,
       m_min_area(min_area),
       m_floor(floor) {}
 
+double Refinement::estimate_patch_links_bytes() const {
+    const std::size_t n = m_sol.patches.size();
+    if (n < 2) return 0.0;
+    const double pairs = static_cast<double>(n) * static_cast<double>(n - 1);
+    constexpr std::uint64_t kSamples = 1u << 16;
+    std::uint64_t facing = 0, tried = 0;
+    if (pairs <= static_cast<double>(kSamples)) {
+        for (std::size_t r = 0; r < n; ++r)
+            for (std::size_t s = 0; s < n; ++s) {
+                if (s == r) continue;
+                ++tried;
+                facing += m_evaluator.faces(m_sol.patches[r], m_sol.patches[s]);
+            }
+    } else {
+        std::uint64_t seed = 0x5eed;
+        while (tried < kSamples) {
+            const std::size_t r = lcts::splitmix64(seed) % n;
+            const std::size_t s = lcts::splitmix64(seed) % n;
+            if (s == r) continue;
+            ++tried;
+            facing += m_evaluator.faces(m_sol.patches[r], m_sol.patches[s]);
+        }
+    }
+    return pairs * static_cast<double>(facing) / static_cast<double>(tried) *
+           (sizeof(Link) + sizeof(lcts::OracleStatePtr));
+}
+
+double Refinement::link_bytes() const {
+    const lcts::OracleCounters c = m_evaluator.counters();
+    const double state = c.links > 0 ? double(c.state_bytes) / double(c.links) : 0.0;
+    return sizeof(Link) + sizeof(lcts::OracleStatePtr) + state;
+}
+
+double Refinement::estimated_bytes() const {
+    std::size_t links = 0, held = 0;
+    for (std::size_t r = 0; r < m_sol.links.size(); ++r) {
+        links += m_sol.links[r].size();
+        if (r < m_states.size())
+            for (const lcts::OracleStatePtr& s : m_states[r]) held += s != nullptr;
+    }
+    const double base = sizeof(Link) + sizeof(lcts::OracleStatePtr);
+    return static_cast<double>(m_sol.elements.size()) * sizeof(Element) +
+           static_cast<double>(links) * base +
+           static_cast<double>(held) * (link_bytes() - base);
+}
+
 void Refinement::link_patches() {
     const std::size_t n = m_sol.patches.size();
     m_sol.links.resize(m_sol.elements.size());
     m_states.resize(m_sol.elements.size());
+    lcts::Progress bar("link", n, m_params.progress);
     parallel_each(n, [&](std::size_t r) {
         std::vector<Link>& out = m_sol.links[r];
         for (std::size_t s = 0; s < n; ++s) {
@@ -35,6 +83,7 @@ void Refinement::link_patches() {
             out.push_back(std::move(l.link));
             m_states[r].push_back(std::move(l.state));
         }
+        bar.advance();
     });
 }
 
@@ -132,6 +181,21 @@ bool Refinement::round() {
     if (!any) return false;
     std::vector<Element>& el = m_sol.elements;
     const std::size_t before = el.size();
+
+    // The round's growth at most: four links per refined link, four elements
+    // per split leaf. Stop refining rather than exceed the budget.
+    if (m_params.max_memory > 0) {
+        std::size_t refined = 0, splits = 0;
+        for (const auto& d : decisions)
+            for (std::uint8_t x : d) refined += x != kKeep;
+        for (std::size_t i = 0; i < before; ++i) splits += split[i] != 0 && el[i].leaf();
+        const double growth = 4.0 * static_cast<double>(refined) * link_bytes() +
+                              4.0 * static_cast<double>(splits) * sizeof(Element);
+        if (estimated_bytes() + growth > static_cast<double>(m_params.max_memory)) {
+            m_budget_reached = true;
+            return false;
+        }
+    }
 
     // Subdivide in index order: element ids do not depend on scheduling.
     for (std::uint32_t i = 0; i < before; ++i)

@@ -24,10 +24,18 @@ class Refinement {
     Refinement(Solution& sol, const SolverParams& params, LinkEvaluator& evaluator,
                double power, double min_area, double floor);
 
-    /// Links every patch to every patch it faces (in parallel).
+    /// Estimated bytes of the top-level links, from a sample of patch pairs
+    /// (exact below a few thousand patches); for refusing a scene up front.
+    double estimate_patch_links_bytes() const;
+    /// Links every patch to every patch it faces (in parallel), reporting
+    /// progress per receiver patch.
     void link_patches();
-    /// One refinement round; false when no link needed refining.
+    /// One refinement round; false when no link needed refining or when the
+    /// round would exceed SolverParams::max_memory (budget_reached()).
     bool round();
+    bool budget_reached() const { return m_budget_reached; }
+    /// Estimated bytes held now: elements, links, oracle states.
+    double estimated_bytes() const;
     /// Refinement is over: drops links that carry nothing (kept so far to be
     /// refined) and releases every oracle state.
     void finish();
@@ -43,7 +51,11 @@ class Refinement {
     const SolverParams& m_params;
     LinkEvaluator& m_evaluator;
     double m_power, m_min_area, m_floor;
+    // Bytes of one link with its state slot, and the mean oracle state so far.
+    double link_bytes() const;
+
     std::vector<std::vector<lcts::OracleStatePtr>> m_states;  // parallel to sol.links
+    bool m_budget_reached = false;
 };
 
 }  // namespace radiosity

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "lcts/scene/error.h"
+#include "lcts/util/memory.h"
 #include "lcts/util/progress.h"
 #include "lcts/util/threads.h"
 #include "lcts/util/timer.h"
@@ -40,6 +41,18 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
     make_root_elements(sol);
     LinkEvaluator evaluator(sol, params, *oracle, min_area, plane_tol);
     Refinement refinement(sol, params, evaluator, power, min_area, floor);
+    if (params.max_memory > 0) {
+        const double need = refinement.estimate_patch_links_bytes();
+        if (need > static_cast<double>(params.max_memory))
+            throw lcts::InputError(
+                scene.source, 0,
+                std::to_string(sol.patches.size()) + " patches make about " +
+                    lcts::readable_bytes(static_cast<std::uint64_t>(need)) +
+                    " of top-level links, more than the memory budget of " +
+                    lcts::readable_bytes(params.max_memory) +
+                    " (--max-memory): linking every pair of patches grows as the "
+                    "square of their number; use a coarser scene");
+    }
     clock.restart();
     refinement.link_patches();
     st.seconds_refine += clock.seconds();
@@ -64,6 +77,8 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
         }
         bar.done();
     }
+    st.budget_reached = refinement.budget_reached();
+    st.estimated_bytes = refinement.estimated_bytes();
     refinement.finish();
 
     clock.restart();

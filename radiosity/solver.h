@@ -57,7 +57,12 @@ struct SolverParams {
     int max_iterations = 1000;  ///< cap on gather/push–pull iterations in total
     int max_rounds = 24;        ///< cap on refinement rounds
     int threads = 0;            ///< TBB threads; 0: all hardware threads
-    bool progress = false;      ///< progress bars on stderr
+    bool progress = false;      ///< progress reports on stderr (lcts::Progress)
+    /// Memory budget in bytes for elements, links and oracle states (0: none).
+    /// Refinement stops before a round whose estimate would exceed it (the
+    /// solution stays valid and SolveStats::budget_reached says so), and a
+    /// scene whose top-level links alone would exceed it is refused.
+    std::uint64_t max_memory = 0;
     /// Record per link what the oracle based its answer on (Link::detail), for
     /// the links file. Changes no answer; costs memory only when set.
     bool keep_link_details = false;
@@ -116,6 +121,10 @@ struct SolveStats {
     /// leaves the scene or hits non-patch primitives).
     double emitted = 0.0, absorbed = 0.0, escaped = 0.0;
     int threads = 1;
+    /// Refinement stopped early at SolverParams::max_memory: the solution is
+    /// coarser than the thresholds ask for.
+    bool budget_reached = false;
+    double estimated_bytes = 0.0;  ///< the refinement's estimate of its memory at the end
 };
 
 /// The solution: patches, the element forest (element i < patches.size() is the
@@ -134,7 +143,9 @@ struct Solution {
 
 /// Solves `scene`. `tree` (kd-tree over scene.geometry, may be null) is reused
 /// by kd-based oracles. Throws lcts::InputError for bad materials (see
-/// make_patches) and when the scene has no patches.
+/// make_patches), when the scene has no patches, and when its top-level links
+/// alone would exceed SolverParams::max_memory (the message gives the
+/// estimate).
 Solution solve(const lcts::Scene& scene, const SolverParams& params,
                const lcts::KdTree* tree = nullptr);
 

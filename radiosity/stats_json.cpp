@@ -52,6 +52,8 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
         {"emitted", st.emitted}, {"absorbed", st.absorbed}, {"escaped", st.escaped}};
     j["peak_memory_mb"] = peak_memory_mb();
     j["threads"] = st.threads;
+    j["max_memory_mb"] = static_cast<double>(params.max_memory) / 1048576.0;
+    j["budget_reached"] = st.budget_reached;
     j["eps"] = params.eps;
     j["receiver_variation"] = params.receiver_variation;
     j["source_variation"] = params.source_variation;

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -278,6 +279,69 @@ TEST_F(Cli, SolveLinksLeaveTheSolutionAlone) {
         ASSERT_FALSE(vtp[0].empty());
         EXPECT_TRUE(vtp[0] == vtp[1]) << "--links changed the solution file";
     }
+}
+
+// Careless output paths are refused before the solve (exit 2, one line) and
+// leave every existing file as it was; a solve that asks for some outputs
+// writes only those.
+TEST_F(Cli, SolveRefusesBadOutputPathsAndWritesOnlyWhatWasAskedFor) {
+    const fs::path scene = write("quad.nff", kSmallNff);
+    const fs::path vtp = write("old.vtp", "old solution");
+    const fs::path plain = write("plain", "a file, not a directory");
+    const std::string fast = " --eps 1e-2 --min-area 1e-2 --quiet";
+    struct Case {
+        std::string args, says;
+    };
+    const std::vector<Case> bad = {
+        {"-o ''", "empty"},
+        {"-o " + quote(scene), "overwrite an input"},
+        {"-o " + quote(vtp) + " --image " + quote(vtp), "same file"},
+        {"-o " + quote(vtp) + " --image " + quote(plain / "x.png"), "output directory"},
+        {"-o " + quote(vtp) + " --stats " + quote(dir()), "directory"},
+        {"-o " + quote(vtp) + " --max-memory ''", "memory size"},
+        {"-o " + quote(vtp) + " --receiver-variation ''", "finite number"},
+        {"-o " + quote(vtp) + " --eps 1e400", "finite number"},
+    };
+    for (const Case& c : bad) {
+        SCOPED_TRACE(c.args);
+        const RunResult r = run("solve " + quote(scene) + " " + c.args + fast);
+        EXPECT_EQ(r.status, 2) << r.output;
+        EXPECT_NE(r.output.find(c.says), std::string::npos) << r.output;
+        // One line (option errors add the hint to --help).
+        EXPECT_LE(std::count(r.output.begin(), r.output.end(), '\n'), 2) << r.output;
+        EXPECT_EQ(r.output.rfind("radiosity: ", 0), 0u) << r.output;
+        EXPECT_EQ(file_bytes(vtp), "old solution");
+        EXPECT_EQ(file_bytes(scene), kSmallNff);
+    }
+    // Only -o: no stats, no picture, nothing else in the folder.
+    const RunResult r = run("solve " + quote(scene) + " -o " + quote(vtp) + fast);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(file_bytes(vtp), "old solution");
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir())) ++files;
+    EXPECT_EQ(files, 3) << "quad.nff, old.vtp and plain only";
+}
+
+// A budget too small for the scene's top-level links refuses the scene with
+// the estimate; a budget that stops refinement keeps a valid, flagged solution.
+TEST_F(Cli, SolveMemoryBudget) {
+    const fs::path scene = fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj";
+    const fs::path vtp = dir() / "budget.vtp", json = dir() / "budget.json";
+    const RunResult refused = run("solve " + quote(scene) + " -o " + quote(vtp) +
+                                  " --max-memory 1K --quiet");
+    EXPECT_EQ(refused.status, 2) << refused.output;
+    EXPECT_NE(refused.output.find("top-level links"), std::string::npos)
+        << refused.output;
+    EXPECT_FALSE(fs::exists(vtp));
+    const RunResult stopped =
+        run("solve " + quote(scene) + " -o " + quote(vtp) + " --stats " + quote(json) +
+            " --max-memory 2M --eps 1e-6 --quiet");
+    ASSERT_EQ(stopped.status, 0) << stopped.output;
+    EXPECT_NE(stopped.output.find("memory budget"), std::string::npos) << stopped.output;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_TRUE(j["budget_reached"].get<bool>());
+    EXPECT_GT(j["elements"].get<int>(), 0);
 }
 
 }  // namespace

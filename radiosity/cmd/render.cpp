@@ -4,8 +4,6 @@
 // [--compare] [--verify]`: ray casting (hidden-surface removal); the LCTS methods
 // slcts-1d, slcts-2d, hlcts-1d and hlcts-2d add alpha, gamma, lcts_built,
 // lcts_seconds and mismatches to the stats.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,13 +22,15 @@
 #include "lcts/render/stats.h"
 #include "lcts/scene/error.h"
 #include "lcts/scene/load.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/memory.h"
+#include "lcts/util/output_files.h"
 #include "lcts/util/progress.h"
 #include "lcts/util/threads.h"
 #include "lcts/visibility/embree_scene.h"
 #include "radiosity/camera_text.h"
 #include "radiosity/cmd/commands.h"
 #include "radiosity/cmd/enum_option.h"
+#include "radiosity/cmd/validators.h"
 
 namespace radiosity::cmd {
 namespace {
@@ -38,17 +38,18 @@ namespace {
 struct RenderOptions {
     std::string scene;
     lcts::RenderMethod method = lcts::RenderMethod::Hierarchical;
-    int resolution = 0;  // 0: the scene camera's resolution
-    std::string output;  // empty: out/<scene stem>.png
-    std::string stats;   // empty: no stats file
-    int threads = 0;     // 0: all hardware threads
-    std::string camera;  // empty: the scene's camera
+    int resolution = 0;                 // 0: the scene camera's resolution
+    std::optional<std::string> output;  // none: out/<scene stem>.png
+    std::optional<std::string> stats;   // none: no stats file
+    int threads = 0;                    // 0: all hardware threads
+    std::string camera;                 // empty: the scene's camera
     lcts::KdPreset preset = lcts::KdPreset::Default;
     bool quiet = false;
-    int window = 5;         // LCTS methods: undersampling window / bisection stop
-    std::string coherence;  // LCTS methods: Figure 8 picture
-    bool compare = false;   // also trace hierarchically for alpha
-    bool verify = false;    // LCTS methods: count pixels differing from hierarchical
+    int window = 5;  // LCTS methods: undersampling window / bisection stop
+    std::optional<std::string> coherence;  // LCTS methods: Figure 8 picture
+    bool compare = false;                  // also trace hierarchically for alpha
+    bool verify = false;  // LCTS methods: count pixels differing from hierarchical
+    std::optional<std::string> max_memory;  // none: lcts::default_memory_budget()
 };
 
 bool is_lcts(lcts::RenderMethod m) {
@@ -86,8 +87,10 @@ std::optional<lcts::Camera> parse_camera(const std::string& text, std::string& e
     return cam;
 }
 
-std::filesystem::path default_output(const std::string& scene) {
-    std::string stem = std::filesystem::path(scene).stem().string();
+// The picture's path: -o, or out/<scene stem>.png.
+std::filesystem::path output_of(const RenderOptions& opt) {
+    if (opt.output) return *opt.output;
+    std::string stem = std::filesystem::path(opt.scene).stem().string();
     if (stem.empty()) stem = "render";
     return std::filesystem::path("out") / (stem + ".png");
 }
@@ -101,6 +104,10 @@ void run_render(const RenderOptions& opt) {
         if (!camera) throw CLI::ValidationError("--camera", error);
     }
     const int threads = lcts::current_threads();
+    std::vector<lcts::OutputPath> outputs{{"-o", output_of(opt)}};
+    if (opt.stats) outputs.push_back({"--stats", *opt.stats});
+    if (opt.coherence) outputs.push_back({"--coherence", *opt.coherence});
+    lcts::check_output_paths(outputs, {opt.scene});
 
     const lcts::Scene scene = lcts::load_scene(opt.scene);
     if (!camera) camera = scene.camera;
@@ -112,6 +119,20 @@ void run_render(const RenderOptions& opt) {
     const int resolution = opt.resolution > 0 ? opt.resolution : camera->resolution;
     if (resolution < 1)
         throw lcts::InputError(opt.scene, 0, "camera resolution must be positive");
+    // The image, its 8-bit copy and its PNG, and for the LCTS methods their
+    // per-pixel bookkeeping: refuse before rendering what cannot fit.
+    const double pixels = static_cast<double>(resolution) * resolution;
+    const double need = pixels * (is_lcts(opt.method) ? 48.0 : 24.0);
+    const double budget =
+        static_cast<double>(opt.max_memory ? lcts::parse_memory_size(*opt.max_memory)
+                                           : lcts::default_memory_budget());
+    if (need > budget)
+        throw lcts::InputError(opt.scene, 0,
+                               "a " + std::to_string(resolution) +
+                                   "² image needs about " + lcts::readable_bytes(need) +
+                                   ", more than the " + lcts::readable_bytes(budget) +
+                                   " budget (--max-memory MB, default 3/4 of the "
+                                   "available memory)");
 
     // Acceleration structure for the method.
     std::unique_ptr<lcts::KdTree> tree;
@@ -141,10 +162,8 @@ void run_render(const RenderOptions& opt) {
     }
     lcts::RenderResult result;
     {
-        // The bar is drawn only on a terminal: redirected stderr stays clean.
-        lcts::Progress progress("render",
-                                static_cast<std::uint64_t>(resolution) * resolution,
-                                !opt.quiet && isatty(fileno(stderr)));
+        lcts::Progress progress(
+            "render", static_cast<std::uint64_t>(resolution) * resolution, !opt.quiet);
         result = lcts::render(scene, *camera, settings, *tracer, &progress);
     }
 
@@ -157,33 +176,19 @@ void run_render(const RenderOptions& opt) {
         if (h.stats.counters.steps > 0)
             alpha = double(result.stats.counters.steps) / double(h.stats.counters.steps);
     }
-    if (!opt.coherence.empty() && lcts_tracer) {
-        const lcts::Image pic = lcts_tracer->coherence_image(result.image);
-        lcts::write_file_atomically(opt.coherence, [&](const std::filesystem::path& tmp) {
-            lcts::write_png(tmp, pic);
-        });
-        std::printf("wrote %s\n", opt.coherence.c_str());
-    }
+    // Outputs, staged and committed together.
+    lcts::OutputFiles files;
+    if (opt.coherence && lcts_tracer)
+        files.stage(*opt.coherence,
+                    lcts::encode_png(lcts_tracer->coherence_image(result.image)));
     if (lcts_tracer && opt.verify)
         std::printf("verify: %llu of %llu pixels differ from hierarchical traversal\n",
                     static_cast<unsigned long long>(lcts_tracer->stats().mismatches),
                     static_cast<unsigned long long>(lcts_tracer->stats().verified));
 
-    // Outputs, each written atomically.
-    const std::filesystem::path out = opt.output.empty()
-                                          ? default_output(opt.scene)
-                                          : std::filesystem::path(opt.output);
-    lcts::write_file_atomically(out, [&](const std::filesystem::path& tmp) {
-        lcts::write_png(tmp, result.image);
-    });
-    std::printf("wrote %s (%dx%d, %s, %.3f s ray shooting, %.2f Mrays/s)\n",
-                out.string().c_str(), resolution, resolution,
-                std::string(lcts::method_name(opt.method)).c_str(),
-                result.stats.seconds_ray_shooting,
-                result.stats.seconds_ray_shooting > 0
-                    ? result.stats.rays / result.stats.seconds_ray_shooting * 1e-6
-                    : 0.0);
-    if (!opt.stats.empty()) {
+    const std::filesystem::path out = output_of(opt);
+    files.stage(out, lcts::encode_png(result.image));
+    if (opt.stats) {
         lcts::RenderRunInfo info;
         info.scene = opt.scene;
         info.method = opt.method;
@@ -207,15 +212,18 @@ void run_render(const RenderOptions& opt) {
         } else {
             j["gamma"] = j["lcts_built"] = j["lcts_seconds"] = j["mismatches"] = nullptr;
         }
-        const std::string text = j.dump(2) + "\n";
-        lcts::write_file_atomically(opt.stats, [&](const std::filesystem::path& tmp) {
-            std::ofstream f(tmp, std::ios::binary);
-            f << text;
-            f.close();
-            if (!f) throw std::runtime_error("cannot write " + tmp.string());
-        });
-        std::printf("wrote %s\n", opt.stats.c_str());
+        files.stage(*opt.stats, j.dump(2) + "\n");
     }
+    files.commit();
+    if (opt.coherence && lcts_tracer) std::printf("wrote %s\n", opt.coherence->c_str());
+    std::printf("wrote %s (%dx%d, %s, %.3f s ray shooting, %.2f Mrays/s)\n",
+                out.string().c_str(), resolution, resolution,
+                std::string(lcts::method_name(opt.method)).c_str(),
+                result.stats.seconds_ray_shooting,
+                result.stats.seconds_ray_shooting > 0
+                    ? result.stats.rays / result.stats.seconds_ray_shooting * 1e-6
+                    : 0.0);
+    if (opt.stats) std::printf("wrote %s\n", opt.stats->c_str());
 }
 
 }  // namespace
@@ -246,6 +254,10 @@ void add_render_command(CLI::App& app) {
     add_enum_option(sub, "--kd-preset", opt->preset, lcts::kKdPresetNames,
                     "kd-tree builder preset");
     sub->add_flag("-q,--quiet", opt->quiet, "No progress bar");
+    sub->add_option("--max-memory", opt->max_memory,
+                    "Memory budget, e.g. 512M or 4G (default: half the available "
+                    "memory); a larger image is refused before rendering")
+        ->check(memory_size());
     sub->add_option("--window", opt->window,
                     "LCTS methods: SLCTS window edge N (N×1 / N×N pixels), HLCTS "
                     "bisection stop (default 5)")

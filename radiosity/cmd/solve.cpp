@@ -2,21 +2,23 @@
 // [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
 // [--receiver-variation R] [--source-variation S] [--min-area A] [--rays N] [--threads N]
 // [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG.
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "lcts/kdtree/kdtree.h"
+#include "lcts/render/image.h"
 #include "lcts/scene/error.h"
 #include "lcts/scene/load.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/memory.h"
+#include "lcts/util/output_files.h"
 #include "lcts/util/threads.h"
 #include "lcts/util/timer.h"
 #include "radiosity/cmd/commands.h"
 #include "radiosity/cmd/enum_option.h"
+#include "radiosity/cmd/validators.h"
 #include "radiosity/leaf_mesh.h"
 #include "radiosity/picture.h"
 #include "radiosity/solver.h"
@@ -28,37 +30,44 @@ namespace {
 
 struct SolveOptions {
     std::string scene = "scenes/cornell-box.obj";
-    std::string output, stats, image, links;
+    // Outputs asked for; when none is, the defaults out/<scene>.{vtp,json,png}.
+    std::optional<std::string> output, stats, image, links;
     int resolution = 0;
     bool quiet = false;
-    SolverParams params;  ///< bound straight to the solver options
+    std::optional<std::string> max_memory;  ///< none: lcts::default_memory_budget()
+    SolverParams params;                    ///< bound straight to the solver options
 };
 
-std::filesystem::path or_default(const std::string& given, const std::string& stem,
-                                 const char* ext) {
-    if (!given.empty()) return given;
-    return std::filesystem::path("out") / (stem + ext);
-}
+// The files a solve writes: those asked for, or the documented defaults of a
+// run that asks for none.
+struct SolveOutputs {
+    std::optional<std::filesystem::path> vtp, json, png, links;
 
-// A check for finite numbers greater than 0, or from 0 on with `zero_allowed`
-// (CLI11's number checks let "nan" through).
-CLI::Validator finite_number(bool zero_allowed) {
-    return CLI::Validator(
-        [zero_allowed](const std::string& text) -> std::string {
-            double v = 0.0;
-            std::size_t used = 0;
-            try {
-                v = std::stod(text, &used);
-            } catch (const std::exception&) {
-                used = 0;
-            }
-            const bool ok = used == text.size() && std::isfinite(v) &&
-                            (v > 0.0 || (zero_allowed && v == 0.0));
-            if (ok) return {};
-            return "must be a finite number " +
-                   std::string(zero_allowed ? ">= 0" : "> 0") + ", not '" + text + "'";
-        },
-        zero_allowed ? "NUMBER>=0" : "NUMBER>0");
+    std::vector<lcts::OutputPath> paths() const {
+        std::vector<lcts::OutputPath> out;
+        if (vtp) out.push_back({"-o", *vtp});
+        if (json) out.push_back({"--stats", *json});
+        if (png) out.push_back({"--image", *png});
+        if (links) out.push_back({"--links", *links});
+        return out;
+    }
+};
+
+SolveOutputs outputs_of(const SolveOptions& opt) {
+    SolveOutputs o;
+    if (!opt.output && !opt.stats && !opt.image && !opt.links) {
+        const std::filesystem::path dir = "out";
+        const std::string stem = std::filesystem::path(opt.scene).stem().string();
+        o.vtp = dir / (stem + ".vtp");
+        o.json = dir / (stem + ".json");
+        o.png = dir / (stem + ".png");
+        return o;
+    }
+    if (opt.output) o.vtp = *opt.output;
+    if (opt.stats) o.json = *opt.stats;
+    if (opt.image) o.png = *opt.image;
+    if (opt.links) o.links = *opt.links;
+    return o;
 }
 
 void run_solve(const SolveOptions& opt) {
@@ -69,15 +78,17 @@ void run_solve(const SolveOptions& opt) {
             "scene file not found (the default scenes/cornell-box.obj is looked up "
             "relative to the current directory: run from the project root or give "
             "a scene path)");
+    // Every output checked before any work, so that bad paths fail at once.
+    const SolveOutputs outputs = outputs_of(opt);
+    lcts::check_output_paths(outputs.paths(), {opt.scene});
+    if (!opt.quiet) std::fprintf(stderr, "loading %s\n", opt.scene.c_str());
     const lcts::Scene scene = lcts::load_scene(opt.scene);
-    const std::string stem = std::filesystem::path(opt.scene).stem().string();
-    const std::filesystem::path vtp = or_default(opt.output, stem, ".vtp");
-    const std::filesystem::path json = or_default(opt.stats, stem, ".json");
-    const std::filesystem::path png = or_default(opt.image, stem, ".png");
 
     SolverParams params = opt.params;
     params.progress = !opt.quiet;
-    params.keep_link_details = !opt.links.empty();
+    params.keep_link_details = outputs.links.has_value();
+    params.max_memory = opt.max_memory ? lcts::parse_memory_size(*opt.max_memory)
+                                       : lcts::default_memory_budget();
 
     lcts::Stopwatch clock;
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
@@ -85,31 +96,37 @@ void run_solve(const SolveOptions& opt) {
     Solution sol = solve(scene, params, &tree);
     sol.stats.seconds_setup += tree_seconds;
 
+    // All outputs are staged and committed together: a failure leaves every
+    // earlier file as it was.
     clock.restart();
+    lcts::OutputFiles files;
     const LeafMesh mesh = build_leaf_mesh(sol);
-    write_vtp(vtp, sol, mesh, scene.camera);
-    if (!opt.links.empty()) write_links_vtp(opt.links, sol);
-    const lcts::Image img = render_solution(scene, sol, mesh, tree, opt.resolution);
-    write_png_atomically(png, img);
-    const double out_seconds = clock.seconds();
-    const nlohmann::json stats =
-        stats_json(scene, sol, params, out_seconds, total.seconds());
-    lcts::write_file_atomically(json, [&](const std::filesystem::path& tmp) {
-        std::ofstream f(tmp);
-        f << stats.dump(2) << '\n';
-        if (!f) throw std::runtime_error("cannot write " + json.string());
-    });
+    if (outputs.vtp) files.stage(*outputs.vtp, solution_vtp(sol, mesh, scene.camera));
+    if (outputs.links) files.stage(*outputs.links, links_vtp(sol));
+    if (outputs.png)
+        files.stage(*outputs.png, lcts::encode_png(render_solution(scene, sol, mesh, tree,
+                                                                   opt.resolution)));
+    if (outputs.json) {
+        const nlohmann::json stats =
+            stats_json(scene, sol, params, clock.seconds(), total.seconds());
+        files.stage(*outputs.json, stats.dump(2) + "\n");
+    }
+    files.commit();
 
     const SolveStats& st = sol.stats;
+    if (st.budget_reached)
+        std::fprintf(stderr,
+                     "radiosity: warning: refinement stopped at the memory budget of %s "
+                     "(--max-memory): the solution is coarser than --eps asks for\n",
+                     lcts::readable_bytes(params.max_memory).c_str());
     std::printf(
         "%s: %zu elements, %zu links, %d refinement rounds, %d iterations, %llu "
         "visibility rays (%s), %.2f s\n",
         opt.scene.c_str(), st.leaves, st.links, st.refinement_rounds, st.iterations,
         static_cast<unsigned long long>(st.visibility.rays),
         std::string(lcts::method_name(params.visibility)).c_str(), total.seconds());
-    std::printf("wrote %s\nwrote %s\nwrote %s\n", vtp.string().c_str(),
-                json.string().c_str(), png.string().c_str());
-    if (!opt.links.empty()) std::printf("wrote %s\n", opt.links.c_str());
+    for (const lcts::OutputPath& o : outputs.paths())
+        std::printf("wrote %s\n", o.path.string().c_str());
 }
 
 }  // namespace
@@ -120,9 +137,11 @@ void add_solve_command(CLI::App& app) {
         "solve", "Hierarchical radiosity solution of a scene (.vtp, stats JSON, PNG)");
     sub->add_option("scene", opt->scene, "Scene file (.obj, .nff, .ply)")
         ->capture_default_str();
-    sub->add_option("-o,--output", opt->output, "Leaf mesh (default out/<scene>.vtp)");
-    sub->add_option("--stats", opt->stats, "Statistics JSON (default out/<scene>.json)");
-    sub->add_option("--image", opt->image, "Picture (default out/<scene>.png)");
+    sub->add_option("-o,--output", opt->output,
+                    "Leaf mesh (.vtp). Without any of -o, --stats, --image and --links "
+                    "the solve writes out/<scene>.vtp, .json and .png");
+    sub->add_option("--stats", opt->stats, "Statistics JSON");
+    sub->add_option("--image", opt->image, "Picture (PNG)");
     sub->add_option(
         "--links", opt->links,
         "Also write the links as .vtp lines, with the hlcts cut cells or shaft "
@@ -155,7 +174,12 @@ void add_solve_command(CLI::App& app) {
     sub->add_option("--resolution", opt->resolution,
                     "Picture resolution (default: the scene camera's)")
         ->check(CLI::Range(1, 8192));
-    sub->add_flag("-q,--quiet", opt->quiet, "No progress bars");
+    sub->add_option("--max-memory", opt->max_memory,
+                    "Memory budget, e.g. 512M or 4G (default: half the available "
+                    "memory): refinement stops before exceeding it, and a scene whose "
+                    "top-level links alone exceed it is refused")
+        ->check(memory_size());
+    sub->add_flag("-q,--quiet", opt->quiet, "No progress reports");
     sub->callback(
         [opt] { lcts::with_threads(opt->params.threads, [&] { run_solve(*opt); }); });
 }
