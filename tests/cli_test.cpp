@@ -327,8 +327,8 @@ TEST_F(Cli, SolveRefusesBadOutputPathsAndWritesOnlyWhatWasAskedFor) {
 TEST_F(Cli, SolveMemoryBudget) {
     const fs::path scene = fs::path(LCTS_SOURCE_DIR) / "scenes" / "cornell-box.obj";
     const fs::path vtp = dir() / "budget.vtp", json = dir() / "budget.json";
-    const RunResult refused = run("solve " + quote(scene) + " -o " + quote(vtp) +
-                                  " --max-memory 1K --quiet");
+    const RunResult refused =
+        run("solve " + quote(scene) + " -o " + quote(vtp) + " --max-memory 1K --quiet");
     EXPECT_EQ(refused.status, 2) << refused.output;
     EXPECT_NE(refused.output.find("top-level links"), std::string::npos)
         << refused.output;

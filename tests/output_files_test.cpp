@@ -155,8 +155,7 @@ TEST_F(OutputFilesTest, AKilledWriterLeavesNoHalfFileAndItsTemporaryIsCleaned) {
 
 TEST_F(OutputFilesTest, ATemporaryOfALiveRunIsKept) {
     // This process is alive: its own temporary name must survive the check.
-    const fs::path mine =
-        m_dir / (".out.tmp" + std::to_string(::getppid()) + "_0.vtp");
+    const fs::path mine = m_dir / (".out.tmp" + std::to_string(::getppid()) + "_0.vtp");
     put(mine, "in progress");
     check_output_paths({{"-o", m_dir / "out.vtp"}}, {});
     EXPECT_TRUE(fs::exists(mine));
@@ -182,8 +181,8 @@ TEST_F(OutputFilesTest, BadOutputPathsAreRefusedUpFront) {
     EXPECT_TRUE(refused({{"-o", m_dir}}, "directory"));
     put(m_dir / "plain", "x");
     EXPECT_TRUE(refused({{"-o", m_dir / "plain" / "x.vtp"}}, "output directory"));
-    EXPECT_FALSE(refused({{"-o", m_dir / "new" / "x.vtp"}, {"--stats", m_dir / "x.json"}},
-                         ""));
+    EXPECT_FALSE(
+        refused({{"-o", m_dir / "new" / "x.vtp"}, {"--stats", m_dir / "x.json"}}, ""));
     EXPECT_TRUE(fs::is_directory(m_dir / "new")) << "the output directory is made";
 }
 

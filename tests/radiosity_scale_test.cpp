@@ -50,8 +50,8 @@ lcts::Scene scaled_cornell(double scale, const fs::path& dir) {
 }
 
 TEST(ScaleInvariance, CornellBoxInThreeUnitsRefinesAndSolvesAlike) {
-    const fs::path dir = fs::temp_directory_path() /
-                         ("lcts-scale-test-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("lcts-scale-test-" + std::to_string(::getpid()));
     SolverParams p;  // the defaults of `radiosity solve`
     const double scales[] = {1.0, 1e-3, 1e3};
     Solution sols[3];

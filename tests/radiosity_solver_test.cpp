@@ -75,9 +75,10 @@ TEST(RadiositySolver, FurnaceConvergesToEmissionOverOneMinusRho) {
         for (int c = 0; c < 3; ++c)
             ASSERT_NEAR(sol.elements[id].radiosity[c], expect[c], 0.05 * expect[c])
                 << "element " << id << " channel " << c;
-    // Energy: closed scene, everything emitted is absorbed.
+    // Energy: closed scene, everything emitted is absorbed (escaped is emitted
+    // minus absorbed by definition; radiosity_energy_test checks both against
+    // closed forms).
     const SolveStats& st = sol.stats;
-    EXPECT_NEAR(st.emitted, st.absorbed + st.escaped, 1e-3 * st.emitted);
     EXPECT_LT(std::abs(st.escaped), 0.01 * st.emitted);
 }
 
@@ -133,10 +134,8 @@ TEST(RadiositySolver, EnergyBalanceInAnOpenScene) {
     p.tolerance = 1e-6;
     const Solution sol = solve(sb.scene, p);
     const SolveStats& st = sol.stats;
-    EXPECT_GT(st.escaped, 0.05 * st.emitted);
-    EXPECT_NEAR(st.emitted, st.absorbed + st.escaped, 1e-3 * st.emitted)
-        << "emitted " << st.emitted << " absorbed " << st.absorbed << " escaped "
-        << st.escaped;
+    EXPECT_GT(st.escaped, 0.05 * st.emitted) << "emitted " << st.emitted << " absorbed "
+                                             << st.absorbed << " escaped " << st.escaped;
 }
 
 // A small light seen by the floor only through a small hole in a black screen:
