@@ -14,3 +14,6 @@ vtk_module_autoinit(TARGETS radiosity_lib MODULES ${VTK_LIBRARIES})
 
 add_executable(radiosity ${RADIOSITY_CMD_SOURCES})
 target_link_libraries(radiosity PRIVATE radiosity_lib CLI11::CLI11 lcts_warnings lcts_flags)
+# The version the tools print (--version) and write into their stats.
+target_compile_definitions(radiosity_lib PUBLIC LCTS_VERSION="${PROJECT_VERSION}")
+install(TARGETS radiosity RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -18,9 +18,11 @@ double peak_memory_mb() {
 
 nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
                           const SolverParams& params, double seconds_output,
-                          double seconds_total) {
+                          double seconds_total, const std::string& command_line) {
     const SolveStats& st = sol.stats;
     nlohmann::json j;
+    j["version"] = LCTS_VERSION;
+    j["command_line"] = command_line;
     j["scene"] = scene.source;
     j["elements"] = st.leaves;
     j["elements_total"] = st.elements;

@@ -344,5 +344,40 @@ TEST_F(Cli, SolveMemoryBudget) {
     EXPECT_GT(j["elements"].get<int>(), 0);
 }
 
+// Typos get a suggestion on the one error line; --version prints the version.
+TEST_F(Cli, TyposAreAnsweredWithTheClosestNameAndVersionPrints) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"solv", "unknown command 'solv' (did you mean 'solve'?)"},
+        {"scene rom -o x.obj", "unknown command 'rom' (did you mean 'room'?)"},
+        {"solve --esp 1", "(did you mean --eps?)"},
+        {"render x.nff --methd embree", "(did you mean --method?)"},
+        {"frobnicate", "unknown command 'frobnicate'\n"},
+    };
+    for (const auto& [args, says] : cases) {
+        const RunResult r = run(args);
+        EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+        EXPECT_NE(r.output.find(says), std::string::npos) << args << ": " << r.output;
+    }
+    const RunResult v = run("--version");
+    EXPECT_EQ(v.status, 0);
+    EXPECT_EQ(v.output.rfind("radiosity ", 0), 0u) << v.output;
+    EXPECT_EQ(v.output.back(), '\n');
+}
+
+// The stats say which program wrote them and how it was called.
+TEST_F(Cli, SolveStatsNameTheVersionAndTheCommandLine) {
+    const fs::path scene = write("small.nff", kSmallNff);
+    const fs::path json = dir() / "s.json";
+    const RunResult r = run("solve " + quote(scene) + " --stats " + quote(json) +
+                            " --eps 1e-2 --min-area 1e-2 --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_FALSE(j["version"].get<std::string>().empty());
+    const std::string line = j["command_line"];
+    EXPECT_NE(line.find("solve " + scene.string()), std::string::npos) << line;
+    EXPECT_NE(line.find("--eps 1e-2"), std::string::npos) << line;
+}
+
 }  // namespace
 }  // namespace lcts

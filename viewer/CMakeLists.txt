@@ -13,6 +13,7 @@ add_executable(radiosity-view main.cpp)
 target_link_libraries(radiosity-view PRIVATE radiosity_view_lib CLI11::CLI11 lcts_warnings
   lcts_flags)
 vtk_module_autoinit(TARGETS radiosity-view MODULES ${VTK_LIBRARIES})
+install(TARGETS radiosity-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The viewer's tests (GoogleTest executables made by tests/CMakeLists.txt): the
 # unit tests link the library; the screenshot tests drive the executables, so

@@ -5,7 +5,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace radiosity::cmd {
+
+/// The command line as typed (arguments joined by spaces), for the stats files.
+const std::string& command_line();
+void set_command_line(int argc, char** argv);
 
 void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);

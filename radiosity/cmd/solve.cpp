@@ -107,8 +107,8 @@ void run_solve(const SolveOptions& opt) {
         files.stage(*outputs.png, lcts::encode_png(render_solution(scene, sol, mesh, tree,
                                                                    opt.resolution)));
     if (outputs.json) {
-        const nlohmann::json stats =
-            stats_json(scene, sol, params, clock.seconds(), total.seconds());
+        const nlohmann::json stats = stats_json(scene, sol, params, clock.seconds(),
+                                                total.seconds(), command_line());
         files.stage(*outputs.json, stats.dump(2) + "\n");
     }
     files.commit();

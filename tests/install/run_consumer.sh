@@ -7,6 +7,9 @@ source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/prefix" > /dev/null
+# The tools are installed with the library.
+"$work/prefix/bin/radiosity" --version
+if [ -x "$build_dir/bin/radiosity-view" ]; then test -x "$work/prefix/bin/radiosity-view"; fi
 cmake -S "$source_dir/tests/install" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$work/prefix" -DEXAMPLE_SOURCE="$source_dir/examples/patch_visibility.cpp" \
   > /dev/null
