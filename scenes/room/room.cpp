@@ -33,8 +33,9 @@ struct Footprint {
     float x, z, radius;
 };
 
-// The five visible faces (no bottom) of a box of half extents (hx, hy, hz)
-// whose bottom centre is `base`, rotated by `angle` about y; normals outward.
+// A box of half extents (hx, hy, hz) whose bottom centre is `base`, rotated by
+// `angle` about y; normals outward. A box standing on the floor (base.y == 0)
+// has no bottom face (the floor closes it); a raised one is closed below.
 void add_box(const Vec3& base, float hx, float hy, float hz, float angle, int material,
              std::vector<Quad>& quads) {
     const float c = std::cos(angle), s = std::sin(angle);
@@ -59,6 +60,10 @@ void add_box(const Vec3& base, float hx, float hy, float hz, float angle, int ma
     quads.push_back(
         {{corner(-1, -1, -1), corner(-1, -1, 1), corner(-1, 1, 1), corner(-1, 1, -1)},
          material});  // -x
+    if (base.y() > 0.0f)
+        quads.push_back(
+            {{corner(-1, -1, -1), corner(1, -1, -1), corner(1, -1, 1), corner(-1, -1, 1)},
+             material});  // bottom
 }
 
 struct Room {
@@ -76,19 +81,20 @@ Room build_room(const RoomParams& params) {
     room.depth = area / room.width;
     const float w = room.width, d = room.depth, h = kHeight;
 
-    // Walls face inwards.
+    // Floor, ceiling and walls face into the room: counter-clockwise seen from
+    // inside.
     room.quads.push_back(
-        {{Vec3(0, 0, 0), Vec3(w, 0, 0), Vec3(w, 0, d), Vec3(0, 0, d)}, kFloor});
+        {{Vec3(0, 0, 0), Vec3(0, 0, d), Vec3(w, 0, d), Vec3(w, 0, 0)}, kFloor});  // +y
     room.quads.push_back(
-        {{Vec3(0, h, 0), Vec3(0, h, d), Vec3(w, h, d), Vec3(w, h, 0)}, kWall});
+        {{Vec3(0, h, 0), Vec3(w, h, 0), Vec3(w, h, d), Vec3(0, h, d)}, kWall});  // -y
     room.quads.push_back(
-        {{Vec3(0, 0, 0), Vec3(0, 0, d), Vec3(0, h, d), Vec3(0, h, 0)}, kWall});
+        {{Vec3(0, 0, 0), Vec3(0, h, 0), Vec3(0, h, d), Vec3(0, 0, d)}, kWall});  // +x
     room.quads.push_back(
-        {{Vec3(w, 0, 0), Vec3(w, h, 0), Vec3(w, h, d), Vec3(w, 0, d)}, kWall});
+        {{Vec3(w, 0, 0), Vec3(w, 0, d), Vec3(w, h, d), Vec3(w, h, 0)}, kWall});  // -x
     room.quads.push_back(
-        {{Vec3(0, 0, 0), Vec3(0, h, 0), Vec3(w, h, 0), Vec3(w, 0, 0)}, kWall});
+        {{Vec3(0, 0, 0), Vec3(w, 0, 0), Vec3(w, h, 0), Vec3(0, h, 0)}, kWall});  // +z
     room.quads.push_back(
-        {{Vec3(0, 0, d), Vec3(w, 0, d), Vec3(w, h, d), Vec3(0, h, d)}, kWall});
+        {{Vec3(0, 0, d), Vec3(0, h, d), Vec3(w, h, d), Vec3(w, 0, d)}, kWall});  // -z
     // The light, 1 cm below the ceiling, facing down; 4% of the ceiling.
     const float lw = 0.2f * w, ld = 0.2f * d, ly = h - 0.01f;
     const float x0 = 0.5f * (w - lw), z0 = 0.5f * (d - ld);

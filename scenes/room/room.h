@@ -15,11 +15,15 @@ struct RoomParams {
 /// Input polygons the room will have for `params` (walls, light, objects).
 int room_polygon_count(const RoomParams& params);
 
-/// Writes the room as `obj_path` plus a sibling `.mtl` (same stem). The floor
-/// area grows with the number of objects so every object fits without
-/// overlapping another; objects are rotated about the vertical axis. All faces
-/// are convex quads oriented towards the open space; the light is a quad just
-/// below the ceiling facing down. Both files are written atomically. Throws
+/// Writes the room as `obj_path` plus a sibling `.mtl` (same stem). The room is
+/// 3 m high; its floor is w × d with w · d = max(24, 1.5 · boxes) m² and
+/// w / d = 4 / 3, so every object fits without overlapping another; objects
+/// are rotated about the vertical axis. Floor, ceiling and walls face into the
+/// room, every object's faces outward, all counter-clockwise seen from the
+/// free space. Every solid is closed: objects standing on the floor have no
+/// bottom face (the floor closes them), raised ones (shelf boards) have one.
+/// All faces are convex quads; the light is a quad just below the ceiling
+/// facing down. Both files are written atomically. Throws
 /// std::invalid_argument for boxes < 0 or > 100000.
 void write_room(const RoomParams& params, const std::filesystem::path& obj_path);
 
