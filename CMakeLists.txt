@@ -16,12 +16,11 @@ option(LCTS_NATIVE "Optimise for the building machine's CPU" ON)
 
 find_package(embree 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenMesh REQUIRED)
 find_package(TBB REQUIRED COMPONENTS tbb)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonColor
-  CommonExecutionModel FiltersSources FiltersCore IOXML IOLegacy IOImage IOPLY
+  CommonExecutionModel FiltersSources FiltersCore IOXML IOLegacy IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   InteractionStyle)
 

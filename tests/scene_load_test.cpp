@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -493,8 +494,7 @@ TEST(PlyLoader, BinaryCubeBothEndians) {
 }
 
 TEST(PlyLoader, TrianglesAndNonManifoldFaces) {
-    // Three triangles on one edge (non-manifold): OpenMesh duplicates vertices;
-    // all three faces must survive.
+    // Three triangles on one edge (non-manifold): all three faces must survive.
     const Scene s = ply(
         "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
         "property float z\nelement face 3\nproperty list uchar uint vertex_indices\n"
@@ -537,6 +537,245 @@ TEST(PlyLoader, MalformedInput) {
     bad(bin.substr(0, bin.size() - 3), 0, "unexpected end of binary PLY data");
     bin[bin.find("end_header\n") + 11 + 8 * 12] = char(200);
     bad(bin, 0, "unexpected end of binary PLY data");
+}
+
+// A PLY body written as ASCII or binary from the same typed values, so that one
+// scene can be checked in all three formats.
+enum class PlyT { U8, I32, U32, F32, F64 };
+struct PlyValue {
+    PlyT type;
+    double value;
+};
+using PlyRow = std::vector<PlyValue>;
+
+struct PlyFile {
+    std::string bytes;
+    std::vector<std::size_t> row_offsets;  // byte offset of every row
+};
+
+PlyFile make_ply(const std::string& format, const std::string& header,
+                 const std::vector<PlyRow>& rows) {
+    PlyFile f;
+    f.bytes = "ply\nformat " + format + " 1.0\n" + header + "end_header\n";
+    const bool ascii = format == "ascii", big = format == "binary_big_endian";
+    for (const PlyRow& row : rows) {
+        f.row_offsets.push_back(f.bytes.size());
+        for (std::size_t i = 0; i < row.size(); ++i) {
+            const PlyValue& v = row[i];
+            if (ascii) {
+                std::ostringstream s;
+                s.precision(9);
+                s << (i ? " " : "") << v.value;
+                f.bytes += s.str();
+                continue;
+            }
+            std::string b;
+            auto put = [&](auto x) {
+                b.assign(reinterpret_cast<const char*>(&x), sizeof x);
+            };
+            switch (v.type) {
+                case PlyT::U8:
+                    put(static_cast<std::uint8_t>(v.value));
+                    break;
+                case PlyT::I32:
+                    put(static_cast<std::int32_t>(v.value));
+                    break;
+                case PlyT::U32:
+                    put(static_cast<std::uint32_t>(v.value));
+                    break;
+                case PlyT::F32:
+                    put(static_cast<float>(v.value));
+                    break;
+                case PlyT::F64:
+                    put(v.value);
+                    break;
+            }
+            if (big) std::reverse(b.begin(), b.end());
+            f.bytes += b;
+        }
+        if (ascii) f.bytes += '\n';
+    }
+    return f;
+}
+
+// A square (0,0,0)-(1,1,0) facing −z and a triangle up to an apex, with the
+// face element first, extra scalar and list properties around the index list,
+// x, y, z out of order among normals and a vertex list, and two elements the
+// reader does not know (before and after).
+const std::string kRichHeader =
+    "comment faces before vertices, extra elements and properties\n"
+    "element edge 1\nproperty int vertex1\nproperty int vertex2\nproperty uchar red\n"
+    "element face 2\nproperty uchar flags\nproperty list uchar float texcoord\n"
+    "property list uchar int vertex_indices\nproperty float quality\n"
+    "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+    "element vertex 5\nproperty double z\nproperty float nx\nproperty float x\n"
+    "property list uchar uint extra\nproperty float y\n"
+    "element material 1\nproperty float ambient\nproperty list uint uchar name\n";
+
+std::vector<PlyRow> rich_rows() {
+    using T = PlyT;
+    std::vector<PlyRow> rows;
+    rows.push_back({{T::I32, 0}, {T::I32, 1}, {T::U8, 7}});  // edge
+    PlyRow quad{{T::U8, 1}, {T::U8, 8}};
+    for (int i = 0; i < 8; ++i) quad.push_back({T::F32, 0.125 * i});
+    quad.insert(quad.end(),
+                {{T::U8, 4}, {T::I32, 0}, {T::I32, 3}, {T::I32, 2}, {T::I32, 1}});
+    quad.insert(quad.end(), {{T::F32, 0.5}, {T::U8, 255}, {T::U8, 0}, {T::U8, 0}});
+    rows.push_back(quad);
+    PlyRow tri{{T::U8, 0}, {T::U8, 6}};
+    for (int i = 0; i < 6; ++i) tri.push_back({T::F32, 1.0 - 0.1 * i});
+    tri.insert(tri.end(), {{T::U8, 3}, {T::I32, 0}, {T::I32, 1}, {T::I32, 4}});
+    tri.insert(tri.end(), {{T::F32, 2.0}, {T::U8, 0}, {T::U8, 51}, {T::U8, 255}});
+    rows.push_back(tri);
+    const double xyz[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1}};
+    for (int v = 0; v < 5; ++v) {
+        PlyRow row{{T::F64, xyz[v][2]}, {T::F32, -1}, {T::F32, xyz[v][0]}};
+        row.push_back({T::U8, static_cast<double>(v % 3)});
+        for (int i = 0; i < v % 3; ++i) row.push_back({T::U32, 100.0 + i});
+        row.push_back({T::F32, xyz[v][1]});
+        rows.push_back(row);
+    }
+    PlyRow material{
+        {T::F32, 0.25}, {T::U32, 3}, {T::U8, 'a'}, {T::U8, 'b'}, {T::U8, 'c'}};
+    rows.push_back(material);
+    return rows;
+}
+
+TEST(PlyLoader, AnyValidFaceElementInEveryFormat) {
+    for (const char* format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+        SCOPED_TRACE(format);
+        const PlyFile f = make_ply(format, kRichHeader, rich_rows());
+        const Scene s = ply(f.bytes);
+        expect_consistent(s);
+        ASSERT_EQ(s.primitive_count(), 2u);
+        ASSERT_EQ(s.geometry.type(0), PrimType::Polygon);
+        const auto quad = s.geometry.polygon_vertices(0);
+        ASSERT_EQ(quad.size(), 4u);
+        EXPECT_EQ(quad[0], Vec3(0, 0, 0));
+        EXPECT_EQ(quad[1], Vec3(0, 1, 0));
+        EXPECT_EQ(quad[2], Vec3(1, 1, 0));
+        EXPECT_EQ(quad[3], Vec3(1, 0, 0));
+        EXPECT_TRUE(s.geometry.normal(0, quad[0]).isApprox(Vec3(0, 0, -1)));
+        ASSERT_EQ(s.geometry.type(1), PrimType::Triangle);
+        const Triangle& t = s.geometry.triangle(1);
+        EXPECT_EQ(t.v0, Vec3(0, 0, 0));
+        EXPECT_EQ(t.v0 + t.e1, Vec3(1, 0, 0));
+        EXPECT_EQ(t.v0 + t.e2, Vec3(0.5f, 0.5f, 1));
+        // Face colours become materials: uchar / 255.
+        ASSERT_EQ(s.materials.size(), 2u);
+        EXPECT_EQ(s.material_of(0).name, "ply-colour-0");
+        EXPECT_EQ(s.material_of(0).reflectance, Vec3(1, 0, 0));
+        EXPECT_EQ(s.material_of(1).reflectance, Vec3(0, 0.2f, 1));
+        EXPECT_EQ(s.material_of(1).color, s.material_of(1).reflectance);
+        EXPECT_EQ(s.material_of(1).emission, Vec3::Zero());
+        // Lines of the face rows in ASCII (after 25 header lines and the edge).
+        const bool ascii = std::string(format) == "ascii";
+        EXPECT_EQ(s.prim_line[0], ascii ? 27u : 0u);
+        EXPECT_EQ(s.prim_line[1], ascii ? 28u : 0u);
+    }
+}
+
+TEST(PlyLoader, FacesWithoutColourShareTheDefaultMaterial) {
+    const std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nproperty float red\nproperty float green\n"
+        "property float blue\nelement face 2\nproperty list uchar int vertex_indices\n"
+        "property float red\nproperty float green\nend_header\n"
+        "0 0 0 1 0 0\n1 0 0 1 0 0\n1 1 0 1 0 0\n0 1 0 1 0 0\n"
+        "3 0 1 2 0.5 0.5\n3 0 2 3 0.5 0.5\n";
+    const Scene s = ply(text);
+    ASSERT_EQ(s.primitive_count(), 2u);
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_EQ(s.materials[0].name, "default");
+    EXPECT_EQ(s.prim_material[0], 0u);
+    EXPECT_EQ(s.prim_material[1], 0u);
+}
+
+TEST(PlyLoader, ValuesThatAreNotUsedMayBeAnything) {
+    // A NaN normal and an infinite texture coordinate are stepped over.
+    const std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nproperty float nx\nelement face 1\n"
+        "property list uchar int vertex_indices\nproperty list uchar double uv\n"
+        "end_header\n0 0 0 nan\n1 0 0 0\n0 1 0 inf\n3 0 1 2 2 1e300 -inf\n";
+    EXPECT_EQ(ply(text).primitive_count(), 1u);
+}
+
+TEST(PlyLoader, BinaryErrorsNameTheRowAndItsByteOffset) {
+    auto bad = [](const std::string& bytes, const std::string& needle) {
+        SCOPED_TRACE(needle);
+        expect_error([&] { ply(bytes); }, 0, needle);
+    };
+    for (const char* format : {"binary_little_endian", "binary_big_endian"}) {
+        SCOPED_TRACE(format);
+        // The triangle's index 4 made 9: the second face row (row 2 of the file).
+        std::vector<PlyRow> rows = rich_rows();
+        rows[2][10].value = 9;
+        PlyFile f = make_ply(format, kRichHeader, rows);
+        bad(f.bytes, "face 1 (byte offset " + std::to_string(f.row_offsets[2]) +
+                         "): vertex index 9 out of range (5 vertices)");
+        // A NaN y coordinate of vertex 3 (row 6).
+        rows = rich_rows();
+        rows[6].back().value = std::nan("");
+        f = make_ply(format, kRichHeader, rows);
+        bad(f.bytes, "vertex 3 (byte offset " + std::to_string(f.row_offsets[6]) +
+                         "): non-finite value");
+        // A double z beyond float range.
+        rows = rich_rows();
+        rows[3][0].value = 1e39;
+        f = make_ply(format, kRichHeader, rows);
+        bad(f.bytes, "vertex 0 (byte offset " + std::to_string(f.row_offsets[3]) +
+                         "): non-finite value");
+        // Truncated inside the material element, and one byte too many.
+        f = make_ply(format, kRichHeader, rich_rows());
+        bad(f.bytes.substr(0, f.bytes.size() - 1),
+            "material 0 (byte offset " + std::to_string(f.row_offsets[8]) +
+                "): unexpected end of binary PLY data");
+        bad(f.bytes + "xy", "data after the last element: 2 bytes from byte offset " +
+                                std::to_string(f.bytes.size()));
+        // The triangle made degenerate: its apex (vertex 4) moved onto the x axis.
+        rows = rich_rows();
+        rows[7][0].value = 0;
+        rows[7].back().value = 0;
+        f = make_ply(format, kRichHeader, rows);
+        bad(f.bytes, "face 1 (byte offset " + std::to_string(f.row_offsets[2]) +
+                         ") is degenerate");
+    }
+}
+
+TEST(PlyLoader, MalformedBodiesAndHeaders) {
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+        "end_header\n";
+    const std::string verts = "0 0 0\n1 0 0\n0 1 0\n";
+    auto bad = [](const std::string& text, int line, const std::string& needle) {
+        SCOPED_TRACE(text);
+        expect_error([&] { ply(text); }, line, needle);
+    };
+    bad(head + verts + "3 0 1 2\n7\n", 14, "data after the last element");
+    bad(head + verts + "300 0 1 2\n", 13, "face 0: value 300 out of range");
+    bad(head + "0 0 0\n1 0.5x 0\n0 1 0\n3 0 1 2\n", 11, "vertex 1: expected a number");
+    bad(head + verts + "3 0 1.5 2\n", 13, "expected an integer");
+    bad("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uint int vertex_indices\n"
+        "end_header\n" +
+            verts + "70000 0 1 2\n",
+        13, "bad list length 70000");
+    bad("ply\nformat ascii 1.0\nformat ascii 1.0\n", 3, "two format lines");
+    bad("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float x\n",
+        5, "property 'x' defined twice");
+    bad("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property list uchar float z\nend_header\n",
+        7, "vertex property z is a list");
+    bad("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+        "property list uchar int vertex_index\nend_header\n",
+        10, "face element needs one vertex_indices list");
+    bad("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar float vertex_indices\n"
+        "end_header\n",
+        9, "vertex indices must be integers");
 }
 
 // ---------------------------------------------------------------- dispatch

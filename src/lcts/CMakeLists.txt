@@ -9,7 +9,7 @@ target_include_directories(lcts PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lcts
   PUBLIC Eigen3::Eigen TBB::tbb embree nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore $<BUILD_INTERFACE:lcts_warnings> $<BUILD_INTERFACE:lcts_flags>)
+  PRIVATE $<BUILD_INTERFACE:lcts_warnings> $<BUILD_INTERFACE:lcts_flags>)
 set_target_properties(lcts PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Installation: headers under include/lcts, the static library, and a package

@@ -1,6 +1,7 @@
 #pragma once
 // Scene file loaders: NFF (Haines' Neutral File Format), Wavefront OBJ with MTL
-// materials, and PLY (ASCII and binary, read through OpenMesh).
+// materials, and PLY (ASCII and binary). All three are parsed here, in one
+// pass each.
 //
 // Every loader either returns a complete scene or throws lcts::InputError naming
 // the file and, where the problem is tied to one, the 1-based line. They never
@@ -16,8 +17,8 @@
 //   plane through the vertex centroid with the Newell normal.
 //
 // Defaults: a primitive without a material (NFF before any `f`, OBJ before any
-// `usemtl`, every PLY face) gets the material "default": display colour and
-// reflectance 0.75 grey, no emission.
+// `usemtl`, a PLY face without a colour) gets the material "default": display
+// colour and reflectance 0.75 grey, no emission.
 
 #include <filesystem>
 #include <istream>
@@ -51,9 +52,9 @@ Scene load_scene(const std::filesystem::path& path);
 /// Scene::prim_line holds the line of each primitive's keyword.
 Scene load_nff(std::istream& in, const std::string& name);
 
-/// Wavefront OBJ (parsed here, not by OpenMesh, to keep per-face `usemtl`
-/// names and line numbers). Faces keep their polygons: a triangle becomes a
-/// Triangle primitive, a face with more vertices one Polygon primitive.
+/// Wavefront OBJ (parsed here to keep per-face `usemtl` names and line
+/// numbers). Faces keep their polygons: a triangle becomes a Triangle
+/// primitive, a face with more vertices one Polygon primitive.
 /// Supported: `v`, `f` (v, v/t, v//n, v/t/n, negative indices), `mtllib`,
 /// `usemtl`; ignored: `vt`, `vn`, `vp`, `g`, `o`, `s`, `l`, `p` and other
 /// grouping/display statements; free-form geometry is rejected.
@@ -74,12 +75,23 @@ Scene load_obj(std::istream& in, const std::string& name,
 /// names, values outside range and statements before `newmtl` throw.
 std::vector<Material> load_mtl(std::istream& in, const std::string& name);
 
-/// PLY, ASCII or binary, read through OpenMesh after a header and size check
-/// done here (so truncated or oversized bodies are rejected before OpenMesh
-/// sees them). Every face gets the default material; faces OpenMesh refuses
-/// (repeated or out-of-range vertex indices), an empty face list, non-finite
-/// coordinates and degenerate or non-planar faces throw. Line numbers are not
-/// available for PLY bodies (errors carry line 0, or the header line).
+/// PLY, ASCII or binary (either byte order), read in one pass.
+/// - Elements may come in any order. `vertex` needs scalar properties x, y, z
+///   (any numeric type); `face` needs one integer list `vertex_indices` (or
+///   `vertex_index`). Every other property of these two (normals, texture
+///   coordinate lists, flags, vertex colours) and every other element is read
+///   over and dropped.
+/// - A face with scalar `red`, `green` and `blue` (uchar 0–255 or float/double
+///   in [0, 1]) gets a material of that reflectance and colour, one per distinct
+///   colour, named `ply-colour-N`; other faces get the default material.
+/// - Thrown: a bad header, a value that does not fit its type, a used value
+///   that is not finite (or beyond float range), a list longer than 65 536,
+///   a body shorter or longer than the header says, no vertices or no faces,
+///   and per face: fewer than 3 vertices, an index out of range, a repeated
+///   index, a degenerate or non-planar polygon.
+/// Errors in ASCII files carry the line; in binary files (line 0) the message
+/// names the element row and its byte offset, e.g. `face 12 (byte offset
+/// 1804)`. Scene::prim_line is the face's line (ASCII) or 0 (binary).
 Scene load_ply(std::istream& in, const std::string& name);
 
 }  // namespace lcts

@@ -1,8 +1,7 @@
 // Wavefront OBJ loader. Parsed here rather than by OpenMesh: OpenMesh's OBJ
 // reader turns `usemtl` into a face colour (losing the material name, hence
 // which face gets which Ke), reports no line numbers, and drops faces with
-// repeated vertices with only a message on stderr. PLY goes through OpenMesh
-// (ply.cpp).
+// repeated vertices with only a message on stderr.
 
 #include <fstream>
 #include <map>

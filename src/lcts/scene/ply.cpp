@@ -1,29 +1,24 @@
-// PLY loader. The header and body are first checked here (types, counts,
-// list lengths, vertex indices, sizes) so that OpenMesh only ever sees
-// well-formed input: its reader trusts counts and list lengths, prints to
-// stderr and drops faces it cannot add. The mesh itself is then read by
-// OpenMesh, and every face becomes one primitive (triangle or polygon).
+// PLY loader: one pass over the header and the body, ASCII or binary of either
+// byte order. Elements may come in any order and carry any properties; the
+// reader takes x, y, z from `vertex`, the vertex index list and an optional
+// colour from `face`, and steps over every other property and element. Faces
+// are resolved against the vertices once the whole body is read, and each
+// becomes one primitive (triangle or polygon).
 
-// OpenMesh's importer templates trip GCC 12's -Wmaybe-uninitialized under the
-// sanitizers (a false positive inside OpenMesh::VectorT copies).
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// clang-format off
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/System/omstream.hh>
-// clang-format on
-
+#include <algorithm>
+#include <array>
 #include <bit>
+#include <cmath>
 #include <cstring>
-#include <sstream>
+#include <limits>
+#include <map>
+#include <optional>
 
 #include "lcts/scene/load.h"
 #include "lcts/scene/load_util.h"
 
 namespace lcts {
 namespace {
-
-using PlyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 
 enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
@@ -71,11 +66,33 @@ bool is_integer(PlyType t) {
     return t != PlyType::Float32 && t != PlyType::Float64;
 }
 
+// Range of an integer type.
+std::pair<long long, long long> integer_range(PlyType t) {
+    switch (t) {
+        case PlyType::Int8:
+            return {-128, 127};
+        case PlyType::UInt8:
+            return {0, 255};
+        case PlyType::Int16:
+            return {-32768, 32767};
+        case PlyType::UInt16:
+            return {0, 65535};
+        case PlyType::Int32:
+            return {-2147483648LL, 2147483647LL};
+        default:
+            return {0, 4294967295LL};
+    }
+}
+
+// What the reader does with a property's values.
+enum class Role { Skip, X, Y, Z, Indices, Red, Green, Blue };
+
 struct PlyProperty {
     std::string name;
     PlyType type = PlyType::Float32;
     bool list = false;
     PlyType count_type = PlyType::UInt8;
+    Role role = Role::Skip;
 };
 
 struct PlyElement {
@@ -86,32 +103,29 @@ struct PlyElement {
 
 enum class PlyFormat { Ascii, BinaryLittle, BinaryBig };
 
-// Longest face accepted, and the largest element count (guards allocation).
+// Longest face accepted, and the largest element count.
 constexpr std::uint64_t kMaxListLength = 1u << 16;
 constexpr std::uint64_t kMaxCount = 1u << 28;
 
-class PlyChecker {
+// A face as read: its slice of the index array, where it came from, its colour.
+struct FaceRow {
+    std::size_t first = 0;
+    std::uint32_t size = 0;
+    int line = 0;              // ASCII: line of the row
+    std::size_t offset = 0;    // binary: byte offset of the row
+    std::int32_t colour = -1;  // index into the colours, -1: none
+};
+
+class PlyReader {
   public:
-    PlyChecker(std::string_view text, const std::string& name)
+    PlyReader(std::string_view text, const std::string& name)
         : m_text(text), m_name(name) {}
 
-    /// Checks the header and body; afterwards vertex/face counts and (ASCII
-    /// only) the line of every face are known.
-    void check() {
+    Scene read() {
         parse_header();
-        if (m_format == PlyFormat::Ascii)
-            check_ascii_body();
-        else
-            check_binary_body();
-    }
-
-    std::uint64_t vertex_count() const { return m_vertex_count; }
-    std::uint64_t face_count() const { return m_face_count; }
-    /// Number of vertices of face k as listed in the file.
-    std::uint32_t face_size(std::size_t k) const { return m_face_sizes.at(k); }
-    /// Line of face k (ASCII), or 0.
-    int face_line(std::size_t k) const {
-        return k < m_face_lines.size() ? m_face_lines[k] : 0;
+        assign_roles();
+        read_body();
+        return build();
     }
 
   private:
@@ -119,10 +133,29 @@ class PlyChecker {
         throw InputError(m_name, line, message);
     }
 
+    bool binary() const { return m_format != PlyFormat::Ascii; }
+
+    // The row being read, for messages: "face 3" or, in binary files,
+    // "face 3 (byte offset 1234)".
+    std::string row_label() const {
+        std::string label =
+            detail::printable(m_element->name) + " " + std::to_string(m_row);
+        if (binary()) label += " (byte offset " + std::to_string(m_row_offset) + ")";
+        return label;
+    }
+
+    // Fails at the current row: the line of the last token (ASCII) or line 0.
+    [[noreturn]] void fail_row(const std::string& message) const {
+        throw InputError(m_name, binary() ? 0 : m_token_line,
+                         row_label() + ": " + message);
+    }
+
+    // ------------------------------------------------------------- header
+
     void parse_header() {
         int line = 0;
         std::size_t pos = 0;
-        bool ended = false;
+        bool ended = false, have_format = false;
         while (pos < m_text.size()) {
             std::size_t end = m_text.find('\n', pos);
             if (end == std::string_view::npos) end = m_text.size();
@@ -139,6 +172,7 @@ class PlyChecker {
             if (w.empty()) continue;
             if (w[0] == "comment" || w[0] == "obj_info") continue;
             if (w[0] == "format") {
+                if (have_format) fail(line, "two format lines");
                 if (w.size() != 3 || w[2] != "1.0") fail(line, "bad PLY format line");
                 if (w[1] == "ascii")
                     m_format = PlyFormat::Ascii;
@@ -148,7 +182,7 @@ class PlyChecker {
                     m_format = PlyFormat::BinaryBig;
                 else
                     fail(line, "unknown PLY format '" + detail::printable(w[1]) + "'");
-                m_have_format = true;
+                have_format = true;
             } else if (w[0] == "element") {
                 long long count = 0;
                 if (w.size() != 3 ||
@@ -174,6 +208,10 @@ class PlyChecker {
                 } else {
                     fail(line, "bad property line");
                 }
+                for (const PlyProperty& q : m_elements.back().properties)
+                    if (q.name == p.name)
+                        fail(line, "property '" + detail::printable(p.name) +
+                                       "' defined twice in one element");
                 m_elements.back().properties.push_back(p);
             } else if (w[0] == "end_header") {
                 if (w.size() != 1) fail(line, "bad end_header line");
@@ -184,314 +222,349 @@ class PlyChecker {
             }
         }
         if (!ended) fail(line, "PLY header without end_header");
-        if (!m_have_format) fail(line, "PLY header without format line");
-        m_body = pos;
-        m_body_line = line + 1;
+        if (!have_format) fail(line, "PLY header without format line");
+        m_pos = pos;
+        m_line = line + 1;
+        m_token_line = line;
+        m_header_end = line;
+    }
 
-        // The elements OpenMesh reads: vertex (x, y, z) first, then face.
-        bool seen_vertex = false;
-        for (const PlyElement& e : m_elements) {
-            if (e.properties.empty() && e.count > 0)
+    // Which properties feed the scene; everything else is stepped over.
+    void assign_roles() {
+        const int line = m_header_end;
+        for (std::size_t e = 0; e < m_elements.size(); ++e) {
+            PlyElement& el = m_elements[e];
+            if (el.properties.empty() && el.count > 0)
                 fail(line,
-                     "element '" + detail::printable(e.name) + "' has no properties");
-            if (e.name == "vertex") {
-                if (seen_vertex) fail(line, "two vertex elements");
-                seen_vertex = true;
-                m_vertex_count = e.count;
+                     "element '" + detail::printable(el.name) + "' has no properties");
+            if (el.name == "vertex") {
+                if (m_vertex_element) fail(line, "two vertex elements");
+                m_vertex_element = e;
                 int xyz = 0;
-                for (const PlyProperty& p : e.properties) {
-                    if (p.list) fail(line, "list property in vertex element");
-                    if (p.name == "x" || p.name == "y" || p.name == "z") ++xyz;
+                for (PlyProperty& p : el.properties) {
+                    if (p.name != "x" && p.name != "y" && p.name != "z") continue;
+                    if (p.list) fail(line, "vertex property " + p.name + " is a list");
+                    p.role = p.name == "x" ? Role::X : p.name == "y" ? Role::Y : Role::Z;
+                    ++xyz;
                 }
                 if (xyz != 3) fail(line, "vertex element needs properties x, y and z");
-            } else if (e.name == "face") {
-                if (!seen_vertex) fail(line, "face element before vertex element");
-                if (m_face_count > 0) fail(line, "two face elements");
-                m_face_count = e.count;
-                int lists = 0;
-                for (const PlyProperty& p : e.properties)
+            } else if (el.name == "face") {
+                if (m_face_element) fail(line, "two face elements");
+                m_face_element = e;
+                int lists = 0, colours = 0;
+                for (PlyProperty& p : el.properties) {
                     if (p.list &&
                         (p.name == "vertex_indices" || p.name == "vertex_index")) {
                         if (!is_integer(p.type))
                             fail(line, "vertex indices must be integers");
+                        p.role = Role::Indices;
                         ++lists;
+                    } else if (!p.list && (p.name == "red" || p.name == "green" ||
+                                           p.name == "blue")) {
+                        // Colours in uchar (0-255) or float (0-1); other types
+                        // are stepped over.
+                        if (p.type != PlyType::UInt8 && is_integer(p.type)) continue;
+                        p.role = p.name == "red"     ? Role::Red
+                                 : p.name == "green" ? Role::Green
+                                                     : Role::Blue;
+                        ++colours;
                     }
+                }
                 if (lists != 1) fail(line, "face element needs one vertex_indices list");
+                m_face_colours = colours == 3;
+                if (!m_face_colours)
+                    for (PlyProperty& p : el.properties)
+                        if (p.role == Role::Red || p.role == Role::Green ||
+                            p.role == Role::Blue)
+                            p.role = Role::Skip;
             }
         }
-        if (m_vertex_count == 0) fail(line, "PLY file has no vertices");
-        if (m_face_count == 0) fail(line, "PLY file has no faces");
+        if (!m_vertex_element || m_elements[*m_vertex_element].count == 0)
+            fail(line, "PLY file has no vertices");
+        if (!m_face_element || m_elements[*m_face_element].count == 0)
+            fail(line, "PLY file has no faces");
     }
 
-    static bool is_face_list(const PlyElement& e, const PlyProperty& p) {
-        return e.name == "face" && p.list &&
-               (p.name == "vertex_indices" || p.name == "vertex_index");
+    // --------------------------------------------------------------- body
+
+    static bool is_space(char c) {
+        return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
     }
 
-    void check_indices(std::size_t face, int line) {
-        for (std::size_t i = 0; i < m_indices.size(); ++i) {
-            if (m_indices[i] < 0 ||
-                static_cast<std::uint64_t>(m_indices[i]) >= m_vertex_count)
-                fail(line, "face " + std::to_string(face) + ": vertex index " +
-                               std::to_string(m_indices[i]) + " out of range");
-            for (std::size_t j = 0; j < i; ++j)
-                if (m_indices[i] == m_indices[j])
-                    fail(line, "face " + std::to_string(face) +
-                                   ": repeated vertex index " +
-                                   std::to_string(m_indices[i]));
+    // The next ASCII token; m_token_line is its line.
+    std::string_view token() {
+        while (m_pos < m_text.size() && is_space(m_text[m_pos])) {
+            if (m_text[m_pos] == '\n') ++m_line;
+            ++m_pos;
         }
-        if (m_indices.size() < 3)
-            fail(line, "face " + std::to_string(face) + " has fewer than 3 vertices");
+        if (m_pos >= m_text.size()) fail_row("unexpected end of PLY data");
+        m_token_line = m_line;
+        if (m_row_line == 0) m_row_line = m_line;
+        const std::size_t start = m_pos;
+        while (m_pos < m_text.size() && !is_space(m_text[m_pos])) ++m_pos;
+        return m_text.substr(start, m_pos - start);
     }
 
-    // Body of an ASCII file: one token per scalar, list = count + items.
-    void check_ascii_body() {
-        std::size_t pos = m_body;
-        int line = m_body_line;
-        int token_line = m_body_line - 1;  // line of the last token read
-        auto next = [&](std::string_view& token) {
-            while (pos < m_text.size()) {
-                const char c = m_text[pos];
-                if (c == '\n') ++line;
-                if (c != ' ' && c != '\t' && c != '\r' && c != '\n' && c != '\f' &&
-                    c != '\v')
-                    break;
-                ++pos;
-            }
-            if (pos >= m_text.size()) fail(token_line, "unexpected end of PLY data");
-            token_line = line;
-            const std::size_t start = pos;
-            while (pos < m_text.size() && m_text[pos] != ' ' && m_text[pos] != '\t' &&
-                   m_text[pos] != '\r' && m_text[pos] != '\n' && m_text[pos] != '\f' &&
-                   m_text[pos] != '\v')
-                ++pos;
-            token = m_text.substr(start, pos - start);
-        };
-        auto scalar = [&](PlyType t) -> double {
-            std::string_view token;
-            next(token);
-            if (is_integer(t)) {
-                long long v = 0;
-                if (detail::parse_int(token, v) != detail::NumberStatus::Ok)
-                    fail(line,
-                         "expected an integer, got '" + detail::printable(token) + "'");
-                return static_cast<double>(v);
-            }
-            float v = 0.0f;
-            const detail::NumberStatus s = detail::parse_float(token, v);
-            if (s == detail::NumberStatus::NotFinite)
-                fail(line, "non-finite value '" + detail::printable(token) + "'");
-            if (s != detail::NumberStatus::Ok)
-                fail(line, "expected a number, got '" + detail::printable(token) + "'");
+    // One value of type `t`. A NaN or infinity in a value the scene uses
+    // (`used`) throws; elsewhere it is stepped over (returned as 0).
+    double value(PlyType t, bool used) {
+        if (!binary()) return ascii_value(t, used);
+        const std::size_t size = type_size(t);
+        if (m_text.size() - m_pos < size) truncated();
+        const char* at = m_text.data() + m_pos;
+        m_pos += size;
+        switch (t) {
+            case PlyType::Int8:
+                return load<std::int8_t>(at);
+            case PlyType::UInt8:
+                return load<std::uint8_t>(at);
+            case PlyType::Int16:
+                return load<std::int16_t>(at);
+            case PlyType::UInt16:
+                return load<std::uint16_t>(at);
+            case PlyType::Int32:
+                return load<std::int32_t>(at);
+            case PlyType::UInt32:
+                return load<std::uint32_t>(at);
+            case PlyType::Float32:
+                return checked(load<float>(at), used);
+            case PlyType::Float64:
+                return checked(load<double>(at), used);
+        }
+        return 0.0;
+    }
+
+    // A binary value in the file's byte order.
+    template <typename T>
+    T load(const char* at) const {
+        std::array<unsigned char, sizeof(T)> bytes;
+        std::memcpy(bytes.data(), at, sizeof(T));
+        if (m_swap) std::reverse(bytes.begin(), bytes.end());
+        return std::bit_cast<T>(bytes);
+    }
+
+    // Finite and within float range when used.
+    double checked(double v, bool used) const {
+        if (std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max())
             return v;
-        };
-        for (const PlyElement& e : m_elements) {
-            for (std::uint64_t k = 0; k < e.count; ++k) {
-                int row_line = 0;
-                for (const PlyProperty& p : e.properties) {
-                    if (!p.list) {
-                        scalar(p.type);
-                        if (row_line == 0) row_line = line;
-                        continue;
-                    }
-                    const double n = scalar(p.count_type);
-                    if (row_line == 0) row_line = line;
-                    if (n < 0 || n > static_cast<double>(kMaxListLength))
-                        fail(line, "bad list length");
-                    const bool face = is_face_list(e, p);
-                    m_indices.clear();
-                    for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(n); ++i) {
-                        const double v = scalar(p.type);
-                        if (face) m_indices.push_back(static_cast<long long>(v));
-                    }
-                    if (face) {
-                        check_indices(static_cast<std::size_t>(k), row_line);
-                        m_face_sizes.push_back(
-                            static_cast<std::uint32_t>(m_indices.size()));
-                    }
-                }
-                if (e.name == "face") m_face_lines.push_back(row_line);
-            }
-        }
+        if (used) fail_row("non-finite value");
+        return 0.0;
     }
 
-    // Body of a binary file: walk every row, reading list lengths.
-    void check_binary_body() {
-        std::size_t pos = m_body;
-        const bool swap = (m_format == PlyFormat::BinaryBig) !=
-                          (std::endian::native == std::endian::big);
-        auto read = [&](PlyType t, bool& finite) -> double {
-            const std::size_t size = type_size(t);
-            if (m_text.size() - pos < size) fail(0, "unexpected end of binary PLY data");
-            unsigned char b[8];
-            std::memcpy(b, m_text.data() + pos, size);
-            pos += size;
-            if (swap)
-                for (std::size_t i = 0; i < size / 2; ++i)
-                    std::swap(b[i], b[size - 1 - i]);
-            finite = true;
-            switch (t) {
-                case PlyType::Int8:
-                    return static_cast<double>(static_cast<std::int8_t>(b[0]));
-                case PlyType::UInt8:
-                    return b[0];
-                case PlyType::Int16: {
-                    std::int16_t v;
-                    std::memcpy(&v, b, 2);
-                    return v;
-                }
-                case PlyType::UInt16: {
-                    std::uint16_t v;
-                    std::memcpy(&v, b, 2);
-                    return v;
-                }
-                case PlyType::Int32: {
-                    std::int32_t v;
-                    std::memcpy(&v, b, 4);
-                    return v;
-                }
-                case PlyType::UInt32: {
-                    std::uint32_t v;
-                    std::memcpy(&v, b, 4);
-                    return v;
-                }
-                case PlyType::Float32: {
-                    float v;
-                    std::memcpy(&v, b, 4);
-                    finite = std::isfinite(v);
-                    return finite ? v : 0.0;
-                }
-                case PlyType::Float64: {
-                    double v;
-                    std::memcpy(&v, b, 8);
-                    finite = std::isfinite(v) && std::abs(v) <= 3.0e38;
-                    return finite ? v : 0.0;
-                }
-            }
-            return 0.0;
-        };
-        for (const PlyElement& e : m_elements) {
-            for (std::uint64_t k = 0; k < e.count; ++k) {
-                for (const PlyProperty& p : e.properties) {
-                    bool finite = true;
+    double ascii_value(PlyType t, bool used) {
+        const std::string_view tok = token();
+        if (is_integer(t)) {
+            long long v = 0;
+            if (detail::parse_int(tok, v) != detail::NumberStatus::Ok)
+                fail_row("expected an integer, got '" + detail::printable(tok) + "'");
+            const auto [lo, hi] = integer_range(t);
+            if (v < lo || v > hi)
+                fail_row("value " + std::to_string(v) + " out of range of its type");
+            return static_cast<double>(v);
+        }
+        float v = 0.0f;
+        switch (detail::parse_float(tok, v)) {
+            case detail::NumberStatus::Ok:
+                return v;
+            case detail::NumberStatus::NotFinite:
+                if (used) fail_row("non-finite value '" + detail::printable(tok) + "'");
+                return 0.0;
+            case detail::NumberStatus::NotNumber:
+                break;
+        }
+        fail_row("expected a number, got '" + detail::printable(tok) + "'");
+    }
+
+    [[noreturn]] void truncated() const {
+        fail_row("unexpected end of binary PLY data (the file has " +
+                 std::to_string(m_text.size()) + " bytes)");
+    }
+
+    void read_body() {
+        m_swap = binary() && (m_format == PlyFormat::BinaryBig) !=
+                                 (std::endian::native == std::endian::big);
+        // Reserve no more than the data can hold (at least one byte a value).
+        const std::size_t room = m_text.size() - m_pos;
+        const PlyElement& vertex = m_elements[*m_vertex_element];
+        const PlyElement& face = m_elements[*m_face_element];
+        m_vertices.reserve(std::min<std::uint64_t>(vertex.count, room / 3));
+        m_faces.reserve(std::min<std::uint64_t>(face.count, room / 4));
+
+        for (std::size_t e = 0; e < m_elements.size(); ++e) {
+            m_element = &m_elements[e];
+            const bool is_vertex = e == *m_vertex_element, is_face = e == *m_face_element;
+            for (m_row = 0; m_row < m_element->count; ++m_row) {
+                m_row_offset = m_pos;
+                m_row_line = 0;
+                Vec3 xyz = Vec3::Zero(), rgb = Vec3::Zero();
+                FaceRow row;
+                for (const PlyProperty& p : m_element->properties) {
                     if (!p.list) {
-                        read(p.type, finite);
-                        if (!finite && e.name == "vertex")
-                            fail(0, "vertex " + std::to_string(k) + ": non-finite value");
+                        const double v = value(p.type, p.role != Role::Skip);
+                        switch (p.role) {
+                            case Role::X:
+                            case Role::Y:
+                            case Role::Z:
+                                xyz[static_cast<int>(p.role) -
+                                    static_cast<int>(Role::X)] = static_cast<float>(v);
+                                break;
+                            case Role::Red:
+                            case Role::Green:
+                            case Role::Blue:
+                                rgb[static_cast<int>(p.role) -
+                                    static_cast<int>(Role::Red)] =
+                                    static_cast<float>(
+                                        p.type == PlyType::UInt8 ? v / 255.0 : v);
+                                break;
+                            default:
+                                break;
+                        }
                         continue;
                     }
-                    const double n = read(p.count_type, finite);
-                    if (n > static_cast<double>(kMaxListLength))
-                        fail(0, "bad list length");
-                    const bool face = is_face_list(e, p);
-                    m_indices.clear();
-                    for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(n); ++i) {
-                        const double v = read(p.type, finite);
-                        if (face) m_indices.push_back(static_cast<long long>(v));
-                    }
-                    if (face) {
-                        check_indices(static_cast<std::size_t>(k), 0);
-                        m_face_sizes.push_back(
-                            static_cast<std::uint32_t>(m_indices.size()));
+                    const double n = value(p.count_type, true);
+                    if (n < 0 || n > static_cast<double>(kMaxListLength))
+                        fail_row("bad list length " +
+                                 std::to_string(static_cast<long long>(n)));
+                    const auto count = static_cast<std::size_t>(n);
+                    if (binary() && (m_text.size() - m_pos) / type_size(p.type) < count)
+                        truncated();
+                    if (p.role == Role::Indices) {
+                        row.first = m_indices.size();
+                        row.size = static_cast<std::uint32_t>(count);
+                        for (std::size_t i = 0; i < count; ++i)
+                            m_indices.push_back(
+                                static_cast<long long>(value(p.type, true)));
+                    } else if (binary()) {
+                        m_pos += count * type_size(p.type);
+                    } else {
+                        for (std::size_t i = 0; i < count; ++i) value(p.type, false);
                     }
                 }
+                if (is_vertex) m_vertices.push_back(xyz);
+                if (!is_face) continue;
+                row.line = m_row_line;
+                row.offset = m_row_offset;
+                if (m_face_colours) {
+                    if ((rgb.array() < 0.0f).any() || (rgb.array() > 1.0f).any())
+                        fail_row("colour outside [0, 1]");
+                    const auto [it, inserted] = m_colour_of.try_emplace(
+                        std::array{rgb.x(), rgb.y(), rgb.z()},
+                        static_cast<std::int32_t>(m_colours.size()));
+                    if (inserted) m_colours.push_back(rgb);
+                    row.colour = it->second;
+                }
+                m_faces.push_back(row);
             }
         }
+
+        // Nothing may follow the last element.
+        if (binary()) {
+            if (m_pos != m_text.size())
+                fail(0, "data after the last element: " +
+                            std::to_string(m_text.size() - m_pos) +
+                            " bytes from byte offset " + std::to_string(m_pos));
+            return;
+        }
+        while (m_pos < m_text.size() && is_space(m_text[m_pos])) {
+            if (m_text[m_pos] == '\n') ++m_line;
+            ++m_pos;
+        }
+        if (m_pos < m_text.size()) fail(m_line, "data after the last element");
+    }
+
+    // ------------------------------------------------------------- scene
+
+    Scene build() {
+        Scene scene;
+        scene.source = m_name;
+        std::optional<std::uint32_t> plain;  // the default material, once used
+        std::vector<std::int64_t> material_of_colour(m_colours.size(), -1);
+        std::vector<Vec3> verts;
+        std::vector<long long> sorted;
+        const long long vertex_count = static_cast<long long>(m_vertices.size());
+        for (std::size_t k = 0; k < m_faces.size(); ++k) {
+            const FaceRow& f = m_faces[k];
+            const int line = binary() ? 0 : f.line;
+            std::string what = "face " + std::to_string(k);
+            if (binary()) what += " (byte offset " + std::to_string(f.offset) + ")";
+            const std::span<const long long> ids(m_indices.data() + f.first, f.size);
+            if (ids.size() < 3) fail(line, what + " has fewer than 3 vertices");
+            for (const long long i : ids)
+                if (i < 0 || i >= vertex_count)
+                    fail(line, what + ": vertex index " + std::to_string(i) +
+                                   " out of range (" + std::to_string(vertex_count) +
+                                   " vertices)");
+            sorted.assign(ids.begin(), ids.end());
+            std::sort(sorted.begin(), sorted.end());
+            const auto repeated = std::adjacent_find(sorted.begin(), sorted.end());
+            if (repeated != sorted.end())
+                fail(line, what + ": repeated vertex index " + std::to_string(*repeated));
+            verts.clear();
+            for (const long long i : ids)
+                verts.push_back(m_vertices[static_cast<std::size_t>(i)]);
+            detail::clean_polygon(verts, nullptr, m_name, line, what);
+            if (verts.size() == 3)
+                scene.geometry.add_triangle(verts[0], verts[1], verts[2]);
+            else
+                scene.geometry.add_polygon(verts);
+
+            // The face's material: its colour, or the default.
+            std::uint32_t material = 0;
+            if (f.colour < 0) {
+                if (!plain) {
+                    plain = static_cast<std::uint32_t>(scene.materials.size());
+                    scene.materials.push_back(detail::default_material());
+                }
+                material = *plain;
+            } else {
+                std::int64_t& m = material_of_colour[static_cast<std::size_t>(f.colour)];
+                if (m < 0) {
+                    m = static_cast<std::int64_t>(scene.materials.size());
+                    Material mat;
+                    mat.name = "ply-colour-" + std::to_string(f.colour);
+                    mat.color = mat.reflectance =
+                        m_colours[static_cast<std::size_t>(f.colour)];
+                    mat.emission = Vec3::Zero();
+                    scene.materials.push_back(mat);
+                }
+                material = static_cast<std::uint32_t>(m);
+            }
+            scene.prim_material.push_back(material);
+            scene.prim_line.push_back(static_cast<std::uint32_t>(line));
+        }
+        return scene;
     }
 
     std::string_view m_text;
     const std::string& m_name;
     PlyFormat m_format = PlyFormat::Ascii;
-    bool m_have_format = false;
+    bool m_swap = false;
     std::vector<PlyElement> m_elements;
-    std::size_t m_body = 0;
-    int m_body_line = 0;
-    std::uint64_t m_vertex_count = 0, m_face_count = 0;
-    std::vector<int> m_face_lines;
-    std::vector<std::uint32_t> m_face_sizes;
+    std::optional<std::size_t> m_vertex_element, m_face_element;
+    bool m_face_colours = false;
+    int m_header_end = 0;  // line of end_header
+
+    // Reading position.
+    std::size_t m_pos = 0;
+    int m_line = 0;        // ASCII: line at m_pos
+    int m_token_line = 0;  // ASCII: line of the last token read
+    const PlyElement* m_element = nullptr;
+    std::uint64_t m_row = 0;
+    std::size_t m_row_offset = 0;
+    int m_row_line = 0;
+
+    std::vector<Vec3> m_vertices;
     std::vector<long long> m_indices;
-};
-
-// Silences OpenMesh's error/log streams for the lifetime of the object.
-class QuietOpenMesh {
-  public:
-    QuietOpenMesh()
-        : m_err(omerr().is_enabled()),
-          m_log(omlog().is_enabled()),
-          m_out(omout().is_enabled()) {
-        omerr().disable();
-        omlog().disable();
-        omout().disable();
-    }
-    ~QuietOpenMesh() {
-        if (m_err) omerr().enable();
-        if (m_log) omlog().enable();
-        if (m_out) omout().enable();
-    }
-    QuietOpenMesh(const QuietOpenMesh&) = delete;
-    QuietOpenMesh& operator=(const QuietOpenMesh&) = delete;
-
-  private:
-    bool m_err, m_log, m_out;
+    std::vector<FaceRow> m_faces;
+    std::vector<Vec3> m_colours;
+    std::map<std::array<float, 3>, std::int32_t> m_colour_of;
 };
 
 }  // namespace
 
 Scene load_ply(std::istream& in, const std::string& name) {
     const std::string text = detail::read_all(in, name);
-    PlyChecker checker(text, name);
-    checker.check();
-
-    // Read through OpenMesh.
-    PlyMesh mesh;
-    {
-        QuietOpenMesh quiet;
-        std::istringstream stream(text, std::ios::in | std::ios::binary);
-        OpenMesh::IO::Options opt;
-        bool ok = false;
-        try {
-            ok = OpenMesh::IO::read_mesh(mesh, stream, ".ply", opt);
-        } catch (const std::exception& e) {
-            throw InputError(name, 0, std::string("PLY reader failed: ") + e.what());
-        }
-        if (!ok) throw InputError(name, 0, "PLY reader failed");
-    }
-    if (mesh.n_faces() != checker.face_count() ||
-        mesh.n_vertices() < checker.vertex_count())
-        throw InputError(name, 0,
-                         "PLY reader kept " + std::to_string(mesh.n_faces()) + " of " +
-                             std::to_string(checker.face_count()) + " faces");
-
-    Scene scene;
-    scene.source = name;
-    scene.materials.push_back(detail::default_material());
-    std::vector<Vec3> verts;
-    for (const PlyMesh::FaceHandle fh : mesh.faces()) {
-        const std::size_t k = static_cast<std::size_t>(fh.idx());
-        const int line = checker.face_line(k);
-        // Cross-check OpenMesh against the checker's reading of the file.
-        if (k >= checker.face_count() || mesh.valence(fh) != checker.face_size(k))
-            throw InputError(
-                name, line,
-                "face " + std::to_string(k) + ": PLY reader disagrees on its size");
-        verts.clear();
-        for (const PlyMesh::VertexHandle vh : mesh.fv_range(fh)) {
-            const auto& p = mesh.point(vh);
-            const Vec3 v(p[0], p[1], p[2]);
-            if (!v.allFinite())
-                throw InputError(name, line,
-                                 "face " + std::to_string(k) + ": non-finite vertex");
-            verts.push_back(v);
-        }
-        detail::clean_polygon(verts, nullptr, name, line, "face " + std::to_string(k));
-        if (verts.size() == 3)
-            scene.geometry.add_triangle(verts[0], verts[1], verts[2]);
-        else
-            scene.geometry.add_polygon(verts);
-        scene.prim_material.push_back(0);
-        scene.prim_line.push_back(static_cast<std::uint32_t>(line));
-    }
-    return scene;
+    return PlyReader(text, name).read();
 }
 
 }  // namespace lcts
