@@ -778,6 +778,107 @@ TEST(PlyLoader, MalformedBodiesAndHeaders) {
         9, "vertex indices must be integers");
 }
 
+// ---------------------------------------------------------------- load guards
+
+// The Cornell box with every vertex coordinate multiplied by `scale`.
+std::string scaled_cornell(double scale) {
+    std::ifstream in(test::source_dir() / "scenes" / "cornell-box.obj");
+    std::string out, line;
+    while (std::getline(in, line)) {
+        if (line.rfind("v ", 0) == 0) {
+            std::istringstream s(line.substr(2));
+            double x, y, z;
+            s >> x >> y >> z;
+            std::ostringstream v;
+            v.precision(9);
+            v << "v " << x * scale << ' ' << y * scale << ' ' << z * scale;
+            line = v.str();
+        }
+        out += line + '\n';
+    }
+    return out;
+}
+
+TEST(LoadGuards, CoordinatesWhoseAreasOverflowAreRefused) {
+    auto load = [](double scale) {
+        std::istringstream in(scaled_cornell(scale));
+        return load_obj(in, "scaled.obj", test::source_dir() / "scenes");
+    };
+    // ×1e12: the largest coordinate is 5.6e14, inside ±1e15.
+    EXPECT_EQ(load(1e12).primitive_count(), load(1.0).primitive_count());
+    // ×1e17: float areas would overflow; the first face (line 64) names it.
+    expect_error([&] { load(1e17); }, 64, "coordinate 5.53e+19 beyond ±1e15");
+    expect_error([&] { load(1e13); }, 64, "beyond ±1e15");
+    expect_error([] { nff("s 0 0 0 2e15\n"); }, 1, "sphere has a coordinate");
+    expect_error([] { nff("s 9e14 0 0 2e14\n"); }, 1, "sphere has a coordinate");
+    expect_error([] { nff("c\n0 0 0 1\n0 0 1e16 1\n"); }, 1, "cone has a coordinate");
+    expect_error([] { nff("p 3\n0 0 0\n-2e15 0 0\n0 1 0\n"); }, 1,
+                 "polygon has a coordinate");
+    // PLY binary: the face and its byte offset.
+    std::vector<PlyRow> rows = rich_rows();
+    rows[4][2].value = 3e15;  // x of vertex 1, used by both faces
+    const PlyFile f = make_ply("binary_little_endian", kRichHeader, rows);
+    expect_error([&] { ply(f.bytes); }, 0,
+                 "face 0 (byte offset " + std::to_string(f.row_offsets[1]) +
+                     ") has a coordinate 3e+15");
+}
+
+TEST(LoadGuards, EmissionAndEmittedPowerThatOverflowAreRefused) {
+    auto mtl = [](const std::string& text) {
+        std::istringstream in(text);
+        return load_mtl(in, "test.mtl");
+    };
+    EXPECT_EQ(mtl("newmtl a\nKe 1e15\n")[0].emission, Vec3::Constant(1e15f));
+    expect_error([&] { mtl("newmtl a\nKd 0.5\nKe 3.4e38 1 1\n"); }, 3, "Ke above 1e15");
+    expect_error([&] { mtl("newmtl a\nKe 1 1 2e15\n"); }, 2, "Ke above 1e15");
+    // simple.mtl's lamp has Ke 10 9 8: a 4.5e14 square emits 2.0e30.
+    const std::string square =
+        "mtllib simple.mtl\nv 0 0 0\nv 4.5e14 0 0\nv 4.5e14 4.5e14 0\nv 0 4.5e14 0\n"
+        "v 0 0 1\nv 3e14 0 1\nv 3e14 3e14 1\nv 0 3e14 1\n";
+    EXPECT_EQ(obj(square + "usemtl grey\nf 1 2 3 4\n").primitive_count(), 1u);
+    expect_error(
+        [&] { obj(square + "usemtl lamp\nf 1 2 3 4\n"); }, 11,
+        "emitted power (emission × area, summed up to this face) reaches 2.02e+30");
+    // 9e29 each: the sum passes 1e30 at the second face.
+    EXPECT_EQ(obj(square + "usemtl lamp\nf 5 6 7 8\n").primitive_count(), 1u);
+    expect_error([&] { obj(square + "usemtl lamp\nf 5 6 7 8\nf 8 7 6 5\n"); }, 12,
+                 "reaches 1.8e+30");
+}
+
+TEST(LoadGuards, CoincidentFacesAreRefusedWithBothLines) {
+    const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    // Same vertices, same order from another start: refused at the second.
+    expect_error([&] { obj(quad + "f 1 2 3 4\nf 3 4 1 2\n"); }, 6,
+                 "face coincides with the face of line 5 (same vertices, same side)");
+    expect_error([&] { obj(quad + "f 1 2 3\ng x\nf 2 3 1\n"); }, 7, "face of line 5");
+    // -0 is the same position as 0; other indices, same positions.
+    expect_error([&] { obj(quad + "v -0 0 0\nv 1 -0 0\nv 1 1 0\nf 1 2 3\nf 5 6 7\n"); },
+                 9, "face of line 8");
+    // The two sides of a thin panel, and a face sharing three of four
+    // vertices, are not coincident.
+    EXPECT_EQ(obj(quad + "f 1 2 3 4\nf 4 3 2 1\nf 1 2 3\n").primitive_count(), 3u);
+    EXPECT_EQ(obj(quad + "v 0 2 0\nf 1 2 3 4\nf 1 2 3 5\n").primitive_count(), 2u);
+    // NFF polygons and patches.
+    const std::string tri = "p 3\n0 0 0\n1 0 0\n0 1 0\n";
+    expect_error([&] { nff(tri + "s 5 5 5 1\n" + tri); }, 6,
+                 "polygon coincides with the polygon of line 1");
+    EXPECT_EQ(nff(tri + "p 3\n0 0 0\n0 1 0\n1 0 0\n").primitive_count(), 2u);
+    // PLY: ASCII by line, binary by face and byte offset.
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+        "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+    expect_error([&] { ply(head + "4 0 1 2 3\n4 2 3 0 1\n"); }, 15,
+                 "face 1 coincides with face 0 of line 14");
+    std::vector<PlyRow> rows = rich_rows();
+    rows[2] = rows[1];  // the second face row repeats the first
+    const PlyFile f = make_ply("binary_big_endian", kRichHeader, rows);
+    expect_error([&] { ply(f.bytes); }, 0,
+                 "face 1 (byte offset " + std::to_string(f.row_offsets[2]) +
+                     ") coincides with face 0 (byte offset " +
+                     std::to_string(f.row_offsets[1]) + ")");
+}
+
 // ---------------------------------------------------------------- dispatch
 
 TEST(LoadScene, DispatchAndFileErrors) {

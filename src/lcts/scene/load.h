@@ -14,7 +14,17 @@
 // - a polygon is degenerate when |Newell normal| <= 1e-10 · s², where s is the
 //   largest extent of its bounding box (zero area, collinear or bow-tie input);
 // - a polygon is non-planar when some vertex lies farther than 1e-3 · s from the
-//   plane through the vertex centroid with the Newell normal.
+//   plane through the vertex centroid with the Newell normal;
+// - magnitudes stay where the solver's single-precision areas, distances and
+//   radiosities cannot overflow: every coordinate of a polygon, sphere or cone
+//   within ±1e15, every emission (MTL Ke) channel at most 1e15, and the scene's
+//   emitted power Σ max_rgb(Ke) · area at most 1e30 (refused at the line of
+//   the face that passes it);
+// - exactly coincident polygons are refused: the same vertex positions in the
+//   same cyclic order (any starting vertex), i.e. one surface twice facing the
+//   same way. The message names the line (PLY binary: face and byte offset) of
+//   both. The same vertices in opposite order (the two sides of a thin panel)
+//   are allowed.
 //
 // Defaults: a primitive without a material (NFF before any `f`, OBJ before any
 // `usemtl`, a PLY face without a colour) gets the material "default": display

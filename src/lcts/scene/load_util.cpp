@@ -1,8 +1,11 @@
 #include "lcts/scene/load_util.h"
 
+#include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <iterator>
+#include <sstream>
 
 namespace lcts::detail {
 
@@ -70,6 +73,7 @@ void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
         throw InputError(
             file, line,
             what + " has fewer than 3 distinct vertices (" + std::to_string(kept) + ")");
+    for (const Vec3& v : verts) check_coordinates(v, file, line, what);
 
     // Size, Newell normal and planarity in double precision.
     Aabb box;
@@ -98,6 +102,100 @@ void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
                 throw InputError(file, line,
                                  what + " has a vertex normal of zero length");
     }
+}
+
+namespace {
+
+std::string short_number(double v) {
+    std::ostringstream s;
+    s.precision(3);
+    s << v;
+    return s.str();
+}
+
+// Bit pattern of a coordinate with -0 and +0 alike.
+std::uint32_t float_key(float v) {
+    return std::bit_cast<std::uint32_t>(v == 0.0f ? 0.0f : v);
+}
+
+}  // namespace
+
+void check_coordinates(const Vec3& v, const std::string& file, int line,
+                       const std::string& what) {
+    for (int i = 0; i < 3; ++i)
+        if (!(std::abs(v[i]) <= kMaxCoordinate))
+            throw InputError(file, line,
+                             what + " has a coordinate " + short_number(v[i]) +
+                                 " beyond ±1e15 (areas and distances would "
+                                 "overflow single precision)");
+}
+
+void check_emitted_power(const Scene& scene, const std::string& file) {
+    double power = 0.0;
+    const Geometry& g = scene.geometry;
+    for (std::uint32_t p = 0; p < g.size(); ++p) {
+        const double e = scene.material_of(p).emission.maxCoeff();
+        if (!(e > 0.0)) continue;
+        double area = 0.0;
+        if (g.type(p) == PrimType::Triangle) {
+            const Triangle& t = g.triangle(p);
+            area = 0.5 * t.e1.cast<double>().cross(t.e2.cast<double>()).norm();
+        } else if (g.type(p) == PrimType::Polygon || g.type(p) == PrimType::Patch) {
+            area = 0.5 * newell_normal(g.polygon_vertices(p)).norm();
+        }
+        power += e * area;
+        if (!(power <= kMaxPower))
+            throw InputError(file, static_cast<int>(scene.prim_line[p]),
+                             "emitted power (emission × area, summed up to this "
+                             "face) reaches " +
+                                 short_number(power) + ", beyond 1e30");
+    }
+}
+
+std::int64_t CoincidentFaces::add(std::span<const Vec3> verts, std::int64_t id) {
+    const std::size_t n = verts.size();
+    if (n == 0) return -1;
+    // Canonical start: the rotation that is lexicographically smallest.
+    auto less = [](const Vec3& a, const Vec3& b) {
+        for (int i = 0; i < 3; ++i) {
+            const float x = a[i] == 0.0f ? 0.0f : a[i], y = b[i] == 0.0f ? 0.0f : b[i];
+            if (x != y) return x < y;
+        }
+        return false;
+    };
+    std::size_t start = 0;
+    for (std::size_t i = 1; i < n; ++i) {
+        if (less(verts[i], verts[start])) {
+            start = i;
+        } else if (!less(verts[start], verts[i])) {
+            // A tie (the same position twice): compare the whole rotations.
+            for (std::size_t k = 1; k < n; ++k) {
+                const Vec3& a = verts[(i + k) % n];
+                const Vec3& b = verts[(start + k) % n];
+                if (less(a, b)) {
+                    start = i;
+                    break;
+                }
+                if (less(b, a)) break;
+            }
+        }
+    }
+    std::uint64_t hash = 1469598103934665603ull ^ n;
+    for (std::size_t k = 0; k < n; ++k)
+        for (int i = 0; i < 3; ++i)
+            hash = (hash ^ float_key(verts[(start + k) % n][i])) * 1099511628211ull;
+    const auto [lo, hi] = m_entries.equal_range(hash);
+    for (auto it = lo; it != hi; ++it) {
+        const Entry& e = it->second;
+        if (e.count != n) continue;
+        bool same = true;
+        for (std::size_t k = 0; k < n && same; ++k)
+            same = m_pool[e.first + k] == verts[(start + k) % n];
+        if (same) return e.id;
+    }
+    m_entries.emplace(hash, Entry{id, m_pool.size(), n});
+    for (std::size_t k = 0; k < n; ++k) m_pool.push_back(verts[(start + k) % n]);
+    return -1;
 }
 
 std::vector<std::string_view> split_words(std::string_view line) {

@@ -1,9 +1,12 @@
 #pragma once
 // Helpers shared by the scene loaders (not part of the public API).
 
+#include <cstdint>
 #include <istream>
+#include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "lcts/scene/error.h"
@@ -28,12 +31,49 @@ Material default_material();
 
 /// Drops consecutive duplicate vertices (and their normals, when `normals` is
 /// not null) including last == first, then checks the polygon as documented
-/// in load.h: at least three vertices, not degenerate, planar; patch normals
-/// non-zero. Throws InputError(file, line, ...) naming the problem; messages
-/// start with `what`.
+/// in load.h: at least three vertices, coordinates within kMaxCoordinate, not
+/// degenerate, planar; patch normals non-zero. Throws InputError(file, line, ...) naming
+/// the problem; messages start with `what`.
 void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
                    const std::string& file, int line,
                    const std::string& what = "polygon");
+
+/// Magnitude limits of load.h: with |coordinate| <= 1e15 every area and squared
+/// distance stays below 1.2e31, with emission <= 1e15 every radiosity, and with
+/// the scene's power Σ max_rgb(E)·A <= 1e30 every power sum, all finite in
+/// float with at least a factor 1e7 to spare.
+constexpr float kMaxCoordinate = 1e15f;
+constexpr float kMaxEmission = 1e15f;
+constexpr double kMaxPower = 1e30;
+
+/// Throws InputError(file, line, what + ...) when a component of `v` exceeds
+/// kMaxCoordinate in magnitude.
+void check_coordinates(const Vec3& v, const std::string& file, int line,
+                       const std::string& what);
+
+/// Throws InputError at the line of the emitting primitive (Scene::prim_line)
+/// where the running sum Σ max_rgb(emission)·area over the scene's triangles
+/// and polygons first exceeds kMaxPower.
+void check_emitted_power(const Scene& scene, const std::string& file);
+
+/// Finds exactly coincident polygons: the same vertex positions in the same
+/// cyclic order, from any starting vertex (one surface facing one way twice).
+/// Polygons of opposite winding (the two sides of a thin panel) differ.
+class CoincidentFaces {
+  public:
+    /// Records polygon `id`, or returns the id of an earlier coincident one
+    /// (then nothing is recorded); -1 when there is none.
+    std::int64_t add(std::span<const Vec3> verts, std::int64_t id);
+
+  private:
+    struct Entry {
+        std::int64_t id;
+        std::size_t first;
+        std::size_t count;
+    };
+    std::unordered_multimap<std::uint64_t, Entry> m_entries;
+    std::vector<Vec3> m_pool;  // the recorded polygons, each from its canonical start
+};
 
 /// Splits at ASCII whitespace; no empty tokens.
 std::vector<std::string_view> split_words(std::string_view line);

@@ -78,6 +78,10 @@ std::vector<Material> load_mtl(std::istream& in, const std::string& name) {
             } else {
                 if ((c.array() < 0.0f).any())
                     throw InputError(name, number, "negative Ke");
+                if ((c.array() > detail::kMaxEmission).any())
+                    throw InputError(name, number,
+                                     "Ke above 1e15 (radiosity would overflow single "
+                                     "precision)");
                 materials.back().emission = c;
             }
         }

@@ -250,6 +250,8 @@ class NffParser {
         const Vec3 c = vec3("sphere centre");
         const float r = number("sphere radius");
         if (!(r > 0.0f)) fail(m_line, "sphere radius must be positive");
+        detail::check_coordinates(c + Vec3::Constant(r), m_name, m_record_line, "sphere");
+        detail::check_coordinates(c - Vec3::Constant(r), m_name, m_record_line, "sphere");
         add_primitive(m_scene.geometry.add_sphere(c, r));
     }
 
@@ -261,6 +263,12 @@ class NffParser {
         if (rb < 0.0f || ra < 0.0f) fail(m_record_line, "negative cone radius");
         if (rb == 0.0f && ra == 0.0f) fail(m_record_line, "cone with both radii zero");
         if (base == apex) fail(m_record_line, "cone base and apex coincide");
+        for (const float s : {-1.0f, 1.0f}) {
+            detail::check_coordinates(base + s * Vec3::Constant(rb), m_name,
+                                      m_record_line, "cone");
+            detail::check_coordinates(apex + s * Vec3::Constant(ra), m_name,
+                                      m_record_line, "cone");
+        }
         add_primitive(m_scene.geometry.add_cone(base, rb, apex, ra));
     }
 
@@ -276,6 +284,11 @@ class NffParser {
         }
         detail::clean_polygon(m_verts, patch ? &m_normals : nullptr, m_name,
                               m_record_line, patch ? "patch" : "polygon");
+        if (const std::int64_t first = m_coincident.add(m_verts, m_record_line);
+            first >= 0)
+            fail(m_record_line, "polygon coincides with the polygon of line " +
+                                    std::to_string(first) +
+                                    " (same vertices, same side)");
         add_primitive(patch ? m_scene.geometry.add_polygon(m_verts, m_normals)
                             : m_scene.geometry.add_polygon(m_verts));
     }
@@ -289,6 +302,7 @@ class NffParser {
     int m_record_line = 0;
     int m_line = 0;  // line of the last token read
     std::vector<Vec3> m_verts, m_normals;
+    detail::CoincidentFaces m_coincident;
 };
 
 }  // namespace

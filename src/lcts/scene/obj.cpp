@@ -185,6 +185,9 @@ class ObjParser {
             }
         }
         detail::clean_polygon(m_face, nullptr, m_name, m_line);
+        if (const std::int64_t first = m_coincident.add(m_face, m_line); first >= 0)
+            fail("face coincides with the face of line " + std::to_string(first) +
+                 " (same vertices, same side)");
         const std::uint32_t prim =
             m_face.size() == 3
                 ? m_scene.geometry.add_triangle(m_face[0], m_face[1], m_face[2])
@@ -225,6 +228,7 @@ class ObjParser {
     std::set<std::string> m_libraries;
     std::int64_t m_current = -1;  // current material, -1: none yet
     std::vector<Vec3> m_face;
+    detail::CoincidentFaces m_coincident;
 };
 
 }  // namespace
@@ -232,7 +236,9 @@ class ObjParser {
 Scene load_obj(std::istream& in, const std::string& name,
                const std::filesystem::path& mtl_dir) {
     const std::string text = detail::read_all(in, name);
-    return ObjParser(name, mtl_dir).parse(text);
+    Scene scene = ObjParser(name, mtl_dir).parse(text);
+    detail::check_emitted_power(scene, name);
+    return scene;
 }
 
 }  // namespace lcts

@@ -481,6 +481,7 @@ class PlyReader {
         std::vector<std::int64_t> material_of_colour(m_colours.size(), -1);
         std::vector<Vec3> verts;
         std::vector<long long> sorted;
+        detail::CoincidentFaces coincident;
         const long long vertex_count = static_cast<long long>(m_vertices.size());
         for (std::size_t k = 0; k < m_faces.size(); ++k) {
             const FaceRow& f = m_faces[k];
@@ -503,6 +504,16 @@ class PlyReader {
             for (const long long i : ids)
                 verts.push_back(m_vertices[static_cast<std::size_t>(i)]);
             detail::clean_polygon(verts, nullptr, m_name, line, what);
+            if (const std::int64_t first =
+                    coincident.add(verts, static_cast<std::int64_t>(k));
+                first >= 0) {
+                const FaceRow& g = m_faces[static_cast<std::size_t>(first)];
+                fail(line,
+                     what + " coincides with face " + std::to_string(first) +
+                         (binary() ? " (byte offset " + std::to_string(g.offset) + ")"
+                                   : " of line " + std::to_string(g.line)) +
+                         " (same vertices, same side)");
+            }
             if (verts.size() == 3)
                 scene.geometry.add_triangle(verts[0], verts[1], verts[2]);
             else
