@@ -1,14 +1,17 @@
-// The `radiosity` binary's `info`, `render` and `solve` on good and bad input: exit
-// status, messages, and no output file left behind (or clobbered) on failure.
+// The `radiosity` binary's `info`, `render`, `solve`, `scene` and `spd` on good and
+// bad input: exit status, messages, and no output file left behind (or
+// clobbered) on failure.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -277,6 +280,87 @@ TEST_F(Cli, SolveLinksLeaveTheSolutionAlone) {
         }
         ASSERT_FALSE(vtp[0].empty());
         EXPECT_TRUE(vtp[0] == vtp[1]) << "--links changed the solution file";
+    }
+}
+
+// Every file of a folder with its bytes.
+std::map<std::string, std::string> folder(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::directory_iterator(dir))
+        files[e.path().filename().string()] = file_bytes(e.path());
+    return files;
+}
+
+// Bad scenes given to `solve`: exit status 2, one message naming the file and
+// line, every existing output (.vtp, stats, picture) byte for byte as it was,
+// and no temporary left in the folder.
+TEST_F(Cli, SolveBadInputLeavesEveryOutputAlone) {
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    write("white.mtl", "newmtl white\nKd 1 1 1\n");  // reflectance 1: refused by solve
+    struct Case {
+        std::string file, text;
+        int line;
+        std::string needle;
+    };
+    const std::vector<Case> cases = {
+        {"index.obj", tri + "f 1 2 x\n", 4, "bad vertex index 'x'"},
+        {"mtllib.obj", "mtllib missing.mtl\n" + tri + "f 1 2 3\n", 1,
+         "cannot open material library 'missing.mtl'"},
+        {"twice.obj", tri + "f 1 2 3\nf 2 3 1\n", 5, "coincides with the face of line 4"},
+        {"white.obj", "mtllib white.mtl\nusemtl white\n" + tri + "f 1 2 3\n", 6,
+         "is outside [0, 1)"},
+        {"bent.nff", "p 4\n0 0 0\n1 0 0\n1 1 0.5\n0 1 0\n", 1, "not planar"},
+        {"index.ply",
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+         "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+         13, "vertex index 3 out of range"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        const fs::path scene = write(c.file, c.text);
+        for (const char* out : {"out.vtp", "out.json", "out.png"}) write(out, "keep me");
+        const auto before = folder(dir());
+        const RunResult r =
+            run("solve " + quote(scene) + " -o " + quote(dir() / "out.vtp") +
+                " --stats " + quote(dir() / "out.json") + " --image " +
+                quote(dir() / "out.png") + " --quiet");
+        EXPECT_EQ(r.status, 2) << r.output;
+        EXPECT_NE(r.output.find(scene.string() + ":" + std::to_string(c.line) + ": "),
+                  std::string::npos)
+            << r.output;
+        EXPECT_NE(r.output.find(c.needle), std::string::npos) << r.output;
+        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+        EXPECT_EQ(folder(dir()), before) << "outputs changed or temporaries left";
+    }
+}
+
+// Bad options of `scene` and `spd`: exit status 2, a message naming the
+// option or value, existing outputs untouched and no temporary left.
+TEST_F(Cli, SceneAndSpdBadInputLeaveOutputsAlone) {
+    for (const char* name : {"room.obj", "room.mtl", "lit.obj", "lit.mtl", "tetra.nff"})
+        write(name, "keep me");
+    const auto before = folder(dir());
+    const std::string room = " -o " + quote(dir() / "room.obj");
+    const std::string lit = " -o " + quote(dir() / "lit.obj");
+    const std::string nff = " -o " + quote(dir() / "tetra.nff");
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"scene room --boxes -1" + room, "--boxes"},
+        {"scene room --boxes 100001" + room, "--boxes"},
+        {"scene room --boxes 3 --seed x" + room, "--seed"},
+        {"scene room --boxes 3", "--output"},
+        {"scene spd bogus" + lit, "bogus"},
+        {"scene spd tetra --size 0" + lit, "--size"},
+        {"spd bogus" + nff, "bogus"},
+        {"spd tetra --size 0" + nff, "--size"},
+        {"spd tetra --size 1001" + nff, "--size"},
+    };
+    for (const auto& [args, needle] : cases) {
+        SCOPED_TRACE(args);
+        const RunResult r = run(args);
+        EXPECT_EQ(r.status, 2) << r.output;
+        EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+        EXPECT_EQ(folder(dir()), before) << "outputs changed or temporaries left";
     }
 }
 

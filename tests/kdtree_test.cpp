@@ -172,7 +172,11 @@ void check_invariants(const KdTree& tree, const char* what) {
         for (std::uint32_t p = 0; p < g.size(); ++p) {
             const Aabb cb = g.clipped_bounds(p, cell);
             if (cb.empty()) {
-                EXPECT_FALSE(in_leaf.count(p) && false);
+                // Perfect splits: a primitive that does not reach into the cell
+                // is not listed.
+                EXPECT_FALSE(in_leaf.count(p))
+                    << what << ": primitive " << p << " listed in leaf " << id
+                    << ", whose cell it does not reach";
                 continue;
             }
             bool inside = true;

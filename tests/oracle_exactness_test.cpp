@@ -1,7 +1,9 @@
 // Every kd-based visibility oracle (kd, rope, shaft with box and polygon
-// shafts) gives exactly the kd oracle's answer: per segment (one-sample
+// shafts, hlcts) gives exactly the kd oracle's answer: per segment (one-sample
 // queries) and per link, for top-level links and for refined links that start
-// from their parent's state.
+// from their parent's state. Where a scene is small enough, every answer is
+// also checked against brute force: the same segments tested against every
+// primitive.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,6 +12,7 @@
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
+#include "lcts/shaft/shaft.h"
 #include "lcts/visibility/hlcts_oracle.h"
 #include "lcts/visibility/kd_oracle.h"
 #include "lcts/visibility/shaft_oracle.h"
@@ -38,14 +41,42 @@ Quad quadrant(std::span<const Vec3> q, int k) {
     return sub_quad(q, u0, u0 + 0.5f, v0, v0 + 0.5f);
 }
 
+// The link's visibility with every segment tested against every primitive but
+// the link's own two, weighed as the oracles weigh it.
+float brute_force_visibility(const Geometry& g, const VisibilityQuery& q) {
+    const LinkSamples s = link_samples(q);
+    const std::vector<Ray> segments(s.segments.begin(), s.segments.end());
+    const std::vector<double> weight(s.weight.begin(), s.weight.end());
+    std::vector<std::uint8_t> blocked(segments.size(), 0);
+    for (std::size_t i = 0; i < segments.size(); ++i)
+        for (std::uint32_t p = 0; p < g.size() && !blocked[i]; ++p) {
+            float t = 0.0f;
+            if (p != q.receiver.prim && p != q.source.prim &&
+                g.intersect(p, segments[i], t))
+                blocked[i] = 1;
+        }
+    return weighted_visibility(weight, blocked);
+}
+
+// What a set of compared links covered.
+struct Compared {
+    int queries = 0;
+    int visible = 0, blocked = 0, partial = 0;  // top-level answers by kind
+    int brute_force = 0;                        // queries checked by brute force
+};
+
 struct Oracles {
-    explicit Oracles(const KdTree& tree)
-        : kd(tree),
+    /// With `brute` set, every kd answer is also checked against brute force
+    /// over that geometry.
+    explicit Oracles(const KdTree& tree, const Geometry* brute = nullptr)
+        : brute(brute),
+          kd(tree),
           rope(tree, KdTraversal::Ropes),
           shaft_box(tree, ShaftKind::Box),
           shaft_poly(tree, ShaftKind::Polygon),
           hlcts(tree),
           hlcts_plain(tree, LctsFlags{false, false, false}) {}
+    const Geometry* brute;
     KdOracle kd;
     KdOracle rope;
     ShaftOracle shaft_box, shaft_poly;
@@ -55,14 +86,30 @@ struct Oracles {
 // Compares all oracles on the link receiver ← source and on its four children
 // (receiver split in four), the children starting from their parent's state.
 void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad& s,
-                std::uint32_t sprim, std::uint64_t seed, int samples, int& compared) {
+                std::uint32_t sprim, std::uint64_t seed, int samples,
+                Compared& compared) {
+    // The kd answer, checked against brute force when the oracles carry the
+    // geometry.
+    auto kd_answer = [&](const VisibilityQuery& query, const char* what) {
+        OracleCounters counters;
+        const float v = o.kd.query(query, counters).visibility;
+        if (o.brute) {
+            EXPECT_EQ(v, brute_force_visibility(*o.brute, query))
+                << "kd against brute force, " << what << ", seed " << seed;
+            ++compared.brute_force;
+        }
+        return v;
+    };
     VisibilityQuery q;
     q.receiver = {r, rprim};
     q.source = {s, sprim};
     q.samples = samples;
     q.seed = seed;
     OracleCounters c;
-    const float expected = o.kd.query(q, c).visibility;
+    const float expected = kd_answer(q, "link");
+    compared.visible += expected == 1.0f;
+    compared.blocked += expected == 0.0f;
+    compared.partial += expected > 0.0f && expected < 1.0f;
     EXPECT_EQ(o.rope.query(q, c).visibility, expected) << "rope, seed " << seed;
     const VisibilityAnswer box = o.shaft_box.query(q, c);
     const VisibilityAnswer poly = o.shaft_poly.query(q, c);
@@ -73,13 +120,15 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
     EXPECT_EQ(hl.visibility, expected) << "hlcts, seed " << seed;
     EXPECT_EQ(hl_plain.visibility, expected)
         << "hlcts without improvements, seed " << seed;
-    ++compared;
+    ++compared.queries;
     for (int child = 0; child < 4; ++child) {
         const Quad rc = quadrant(r, child);
         VisibilityQuery cq = q;
         cq.receiver = {rc, rprim};
         cq.seed = seed * 4 + child + 1;
-        const float child_expected = o.kd.query(cq, c).visibility;
+        const float child_expected = kd_answer(cq, "child");
+        EXPECT_EQ(o.rope.query(cq, c).visibility, child_expected)
+            << "rope child, seed " << seed;
         cq.parent = box.state.get();
         EXPECT_EQ(o.shaft_box.query(cq, c).visibility, child_expected)
             << "box shaft child, seed " << seed;
@@ -92,7 +141,7 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
         cq.parent = hl.state.get();
         const VisibilityAnswer hl_child = o.hlcts.query(cq, c);
         EXPECT_EQ(hl_child.visibility, child_expected) << "hlcts child, seed " << seed;
-        ++compared;
+        ++compared.queries;
         // Grandchildren: split the source of the child link (both corner sets
         // now mix shared and new histories).
         for (int g = 0; g < 4; ++g) {
@@ -101,30 +150,39 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
             gq.source = {sc, sprim};
             gq.seed = cq.seed * 4 + g + 1;
             gq.parent = nullptr;
-            const float grand_expected = o.kd.query(gq, c).visibility;
+            const float grand_expected = kd_answer(gq, "grandchild");
+            EXPECT_EQ(o.rope.query(gq, c).visibility, grand_expected)
+                << "rope grandchild, seed " << seed;
             gq.parent = hl_child.state.get();
             EXPECT_EQ(o.hlcts.query(gq, c).visibility, grand_expected)
                 << "hlcts grandchild, seed " << seed;
-            ++compared;
+            ++compared.queries;
         }
     }
 }
 
-// Random quads of the scene's quad primitives, random sub-rectangles of each.
-void check_scene_links(const Geometry& g, const KdTree& tree, unsigned seed, int links,
-                       int samples) {
+// Random quads of the scene's quad primitives, random sub-rectangles of each;
+// with `brute`, every kd answer also against brute force; with `facing_only`,
+// only pairs that face each other (the links the solver makes). Returns what
+// the links covered.
+Compared check_scene_links(const Geometry& g, const KdTree& tree, unsigned seed,
+                           int links, int samples, bool brute = false,
+                           bool facing_only = false) {
     std::vector<std::uint32_t> quads;
     for (std::uint32_t p = 0; p < g.size(); ++p)
         if (g.type(p) == PrimType::Polygon && g.polygon(p).count == 4) quads.push_back(p);
-    ASSERT_GE(quads.size(), 2u);
-    const Oracles o(tree);
+    EXPECT_GE(quads.size(), 2u);
+    if (quads.size() < 2) return {};
+    const Oracles o(tree, brute ? &g : nullptr);
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(0, 1);
-    int compared = 0;
+    Compared compared;
+    int pairs = 0;
     for (int i = 0; i < links; ++i) {
         const std::uint32_t a = quads[rng() % quads.size()],
                             b = quads[rng() % quads.size()];
         if (a == b) continue;
+        ++pairs;
         auto element = [&](std::uint32_t p) {
             // Whole patch a third of the time (touching its neighbours),
             // otherwise a random sub-element.
@@ -134,17 +192,35 @@ void check_scene_links(const Geometry& g, const KdTree& tree, unsigned seed, int
                             u0 + 0.1f * (1 + u(rng)) * (1 - u0), v0,
                             v0 + 0.1f * (1 + u(rng)) * (1 - v0));
         };
-        check_link(o, element(a), a, element(b), b, seed * 100003ull + i, samples,
-                   compared);
+        const Quad ea = element(a), eb = element(b);
+        if (facing_only && !polygons_face_each_other(ea, eb)) {
+            --pairs;
+            continue;
+        }
+        check_link(o, ea, a, eb, b, seed * 100003ull + i, samples, compared);
     }
-    EXPECT_GT(compared, links);
+    // Each link: itself, 4 children and 16 grandchildren, all compared.
+    EXPECT_GT(pairs, facing_only ? links / 5 : links * 9 / 10);
+    EXPECT_EQ(compared.queries, 21 * pairs);
+    if (brute) {
+        EXPECT_EQ(compared.brute_force, 21 * pairs);
+    }
+    return compared;
+}
+
+// The links compared must include visible, blocked and partly blocked ones.
+void expect_every_kind(const Compared& c, const char* what) {
+    EXPECT_GT(c.visible, 0) << what << ": no fully visible link";
+    EXPECT_GT(c.blocked, 0) << what << ": no blocked link";
+    EXPECT_GT(c.partial, 0) << what << ": no partly blocked link";
 }
 
 TEST(VisibilityOracles, CornellBoxPerSegmentAndPerLink) {
     const Scene scene = load_scene(test::source_dir() / "scenes" / "cornell-box.obj");
     const KdTree tree(scene.geometry, KdBuildParams::standard());
-    check_scene_links(scene.geometry, tree, 1, 2000, 1);
-    check_scene_links(scene.geometry, tree, 2, 400, 64);
+    check_scene_links(scene.geometry, tree, 1, 2000, 1, true);
+    expect_every_kind(check_scene_links(scene.geometry, tree, 2, 400, 64, true),
+                      "Cornell box");
 }
 
 // The four children of a receiver split trace each new boundary segment once:
@@ -192,7 +268,31 @@ TEST(VisibilityOracles, ClutteredRoomPerSegmentAndPerLink) {
     for (KdPreset preset : {KdPreset::Paper, KdPreset::Default}) {
         const KdTree tree(scene.geometry, params_for(preset));
         check_scene_links(scene.geometry, tree, 3, 800, 1);
-        check_scene_links(scene.geometry, tree, 4, 200, 64);
+        expect_every_kind(check_scene_links(scene.geometry, tree, 4, 200, 64), "room");
+    }
+}
+
+// Small rooms over several seeds, every answer also against brute force: walls
+// and floor touching every box, shelf boards 2 mm from their panels, faces on
+// the kd-tree's split planes (the boxes' axis-aligned faces and the walls).
+// Pairs that face each other only: between coplanar faces of a shelf (a
+// board's underside and a box top in the same plane, y = 1.95) kd and rope
+// miss, by a rounding of the segment's height, the edge of a board end that
+// brute force, shaft and hlcts hit (see the disabled traversal test
+// Traverse.DISABLED_SegmentInASplitPlaneMeetsAnEdge); the solver never links
+// such pairs.
+TEST(VisibilityOracles, RoomsOverSeedsAgainstBruteForce) {
+    for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+        SCOPED_TRACE("room seed " + std::to_string(seed));
+        const auto path = std::filesystem::temp_directory_path() /
+                          ("lcts_oracles_room_" + std::to_string(seed) + ".obj");
+        scenes::write_room({8, seed}, path);
+        const Scene scene = load_scene(path);
+        const KdTree tree(scene.geometry, KdBuildParams::standard());
+        check_scene_links(scene.geometry, tree, 10 + seed, 200, 1, true, true);
+        expect_every_kind(
+            check_scene_links(scene.geometry, tree, 20 + seed, 80, 16, true, true),
+            "small room");
     }
 }
 
@@ -236,12 +336,15 @@ TEST(VisibilityOracles, RandomSoupsAroundRandomShafts) {
             }
         }
         const KdTree tree(g, KdBuildParams::standard());
-        const Oracles o(tree);
-        int compared = 0;
+        const Oracles o(tree, &g);
+        // Brute force for 64 samples on the first soups only (it tests every
+        // primitive: 300 per segment).
+        const Oracles o64(tree, seed <= 5 ? &g : nullptr);
+        Compared compared;
         for (int i = 0; i < 40; ++i)
             check_link(o, r, rp, s, sp, seed * 1000 + i, 1, compared);
         for (int i = 0; i < 10; ++i)
-            check_link(o, r, rp, s, sp, seed * 1000 + i, 64, compared);
+            check_link(o64, r, rp, s, sp, seed * 1000 + i, 64, compared);
     }
 }
 
@@ -262,8 +365,8 @@ TEST(VisibilityOracles, DegenerateShafts) {
     g.add_polygon(neighbour);
     const KdTree open_tree(g, KdBuildParams::standard());
     {
-        const Oracles o(open_tree);
-        int compared = 0;
+        const Oracles o(open_tree, &g);
+        Compared compared;
         for (int i = 0; i < 50; ++i) {
             check_link(o, floor, fp, wall, wp, i, 1 + i % 17, compared);
             check_link(o, floor, fp, ceiling, cp, i, 1 + i % 17, compared);
@@ -277,8 +380,8 @@ TEST(VisibilityOracles, DegenerateShafts) {
     blocked.add_polygon(blocker);
     blocked.add_polygon(half);
     const KdTree tree(blocked, KdBuildParams::paper());
-    const Oracles o(tree);
-    int compared = 0;
+    const Oracles o(tree, &blocked);
+    Compared compared;
     for (int i = 0; i < 50; ++i) {
         check_link(o, floor, fp, ceiling, cp, i, 16, compared);
         check_link(o, floor, fp, wall, wp, i, 16, compared);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <random>
 
 #include "lcts/geometry/primitives.h"
@@ -116,18 +117,39 @@ TEST(Shaft, SegmentsBetweenPolygonsAreInside) {
     }
 }
 
-TEST(Shaft, ClassificationIsConservative) {
+// Conservative (sampled points of a box called Outside lie outside, of one
+// called Inside inside) and exact at the corners: a box is Inside exactly when
+// its eight corners lie inside the convex shaft, and Outside exactly when they
+// all lie beyond one of its planes or off its extent box on one side. Every
+// answer must occur, so a classifier that always says Overlap fails.
+TEST(Shaft, ClassificationIsConservativeAndExactAtTheCorners) {
     std::uniform_real_distribution<float> u(-4, 4), u01(0, 1);
+    int answers[3] = {0, 0, 0};
+    int decided_by_corners[2] = {0, 0};  // outside, inside
     for (unsigned seed = 1; seed <= 300; ++seed) {
         std::mt19937 rng(seed);
         const auto p = random_convex_polygon(rng, 4);
         const auto q = random_convex_polygon(rng, 4);
         const Shaft shaft = polygon_shaft(p, q, 1e-5);
         for (int b = 0; b < 30; ++b) {
+            // Boxes of sizes from 1e-3 to 0.3, a third anywhere, the others
+            // near a point between the polygons (inside the shaft).
+            const float size = 0.3f * std::pow(10.0f, -2.5f * u01(rng));
+            Vec3 at(u(rng), u(rng), u(rng));
+            if (b % 3 != 0) {
+                const Vec3 x = p[rng() % p.size()], y = q[rng() % q.size()];
+                const Vec3 mid =
+                    0.5f * (p[0] + p[2]) + u01(rng) * (x - 0.5f * (p[0] + p[2]));
+                const Vec3 end =
+                    0.5f * (q[0] + q[2]) + u01(rng) * (y - 0.5f * (q[0] + q[2]));
+                at = mid + u01(rng) * (end - mid) +
+                     4.0f * size * Vec3(u(rng), u(rng), u(rng)) / 4.0f;
+            }
             Aabb box;
-            box.extend(Vec3(u(rng), u(rng), u(rng)));
-            box.extend(Vec3(box.lo + Vec3(u01(rng), u01(rng), u01(rng))));
+            box.extend(at);
+            box.extend(Vec3(at + 2.0f * size * Vec3(u01(rng), u01(rng), u01(rng))));
             const ShaftSide side = shaft.classify(box);
+            ++answers[static_cast<int>(side)];
             int inside = 0;
             const int n = 200;
             for (int s = 0; s < n; ++s) {
@@ -142,8 +164,36 @@ TEST(Shaft, ClassificationIsConservative) {
             if (side == ShaftSide::Inside) {
                 EXPECT_EQ(inside, n) << "seed " << seed;
             }
+            // The corners' verdict.
+            std::array<Vec3d, 8> corners;
+            for (int c = 0; c < 8; ++c)
+                corners[c] = Vec3d(c & 1 ? box.hi.x() : box.lo.x(),
+                                   c & 2 ? box.hi.y() : box.lo.y(),
+                                   c & 4 ? box.hi.z() : box.lo.z());
+            bool all_inside = true;
+            for (const Vec3d& c : corners) all_inside &= shaft.contains(c.cast<float>());
+            bool beyond = false;
+            for (const Plane& pl : shaft.planes()) {
+                bool all = true;
+                for (const Vec3d& c : corners) all &= pl.distance(c) > 0.0;
+                beyond |= all;
+            }
+            for (int k = 0; k < 3; ++k)
+                beyond |= box.hi[k] < shaft.box().lo[k] || box.lo[k] > shaft.box().hi[k];
+            // The classifier is exactly this corner test, both ways.
+            EXPECT_EQ(side == ShaftSide::Inside, all_inside)
+                << "seed " << seed << ", box " << b;
+            EXPECT_EQ(side == ShaftSide::Outside, beyond)
+                << "seed " << seed << ", box " << b;
+            decided_by_corners[0] += beyond;
+            decided_by_corners[1] += all_inside;
         }
     }
+    EXPECT_GT(answers[static_cast<int>(ShaftSide::Outside)], 100);
+    EXPECT_GT(answers[static_cast<int>(ShaftSide::Overlap)], 100);
+    EXPECT_GT(answers[static_cast<int>(ShaftSide::Inside)], 100);
+    EXPECT_GT(decided_by_corners[0], 100);
+    EXPECT_GT(decided_by_corners[1], 100);
 }
 
 TEST(Shaft, BoxShaftContainsBothBoxesAndTheirHull) {

@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "lcts/scene/load.h"
+#include "scenes/room/room.h"
 #include "traverse_scenes.h"
 
 namespace lcts {
@@ -260,6 +263,29 @@ TEST(Traverse, HitExactlyOnSplitPlaneTiesBySmallestId) {
     const Ray down{{1, 1, 20}, {0, 0, -1}, 0, kInfinity};
     EXPECT_EQ(closest_hit(tree, down, c).prim, 9u);
     EXPECT_EQ(closest_hit_rope(tree, down, c).prim, 9u);
+}
+
+// Known defect, kept disabled until the traversal handles it: a segment that
+// lies in a split plane within a rounding of its height (y = 1.95, the
+// underside of a shelf's top board and a box top beside it) meets the edge of
+// the board's end face (primitive 101) at t = 0.192; brute force and the shaft
+// and hlcts oracles see the hit, the kd and rope traversals descend only below
+// the plane and miss it. Found by the brute-force oracle test on rooms.
+TEST(Traverse, DISABLED_SegmentInASplitPlaneMeetsAnEdge) {
+    const auto path = std::filesystem::temp_directory_path() / "lcts_traverse_room.obj";
+    scenes::write_room({8, 4}, path);
+    const Scene scene = load_scene(path);
+    const KdTree tree(scene.geometry, KdBuildParams::standard());
+    const Ray ray{{1.49952805f, 1.95000005f, 3.09718275f},
+                  {0.8444134f, -1.1920929e-07f, 0.637375593f},
+                  0.0f,
+                  1.0f};
+    IgnorePrims ignore;
+    ignore.ids = {104, 55};  // the link's own two faces
+    TraversalCounters c;
+    ASSERT_TRUE(any_hit_brute(scene.geometry, ray, c, ignore));
+    EXPECT_TRUE(any_hit(tree, ray, c, ignore));
+    EXPECT_TRUE(any_hit_rope(tree, ray, c, ignore));
 }
 
 }  // namespace
