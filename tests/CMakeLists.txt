@@ -6,8 +6,8 @@ include(GoogleTest)
 # slowest case of a Release build (at least 30 s), times 8 under the
 # sanitizers. Slowest cases as measured: radiosity_reference_test 102 s,
 # traverse_test 13 s, viewer_test 10 s, radiosity_solver_test 7 s,
-# lcts_exactness_test 3.5 s, kdtree_test 2.7 s, oracle_exactness_test 2 s, the
-# rest below 2 s. Test files not listed get 60 s.
+# lcts_exactness_test 3.5 s, oracle_exactness_test 3.3 s, kdtree_test 2.7 s, the
+# rest below 3 s. Test files not listed get 60 s.
 set(LCTS_TEST_TIMEOUTS
   cli_test=60 embree_test=30 geometry_test=30 kdtree_test=30 lcts_exactness_test=60
   lit_spd_test=30 oracle_exactness_test=60 radiosity_form_factor_test=30
@@ -50,3 +50,9 @@ if(NOT LCTS_SANITIZE)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 endif()
 
+# libFuzzer targets of the scene readers: a clang build with -DLCTS_FUZZ=ON
+# (tests/fuzz/README.md).
+option(LCTS_FUZZ "Build the libFuzzer targets of the scene readers (clang only)" OFF)
+if(LCTS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

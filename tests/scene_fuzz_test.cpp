@@ -195,5 +195,23 @@ TEST(SceneFuzz, RandomMutations) {
     }
 }
 
+// Inputs the libFuzzer targets once failed on (tests/fuzz/regressions/FORMAT/),
+// so that the normal and sanitizer builds replay them too.
+TEST(SceneFuzz, FuzzerRegressionInputs) {
+    const fs::path root = test::source_dir() / "tests" / "fuzz" / "regressions";
+    int inputs = 0;
+    for (const auto& [dir, format] :
+         {std::pair{"obj", Format::Obj}, std::pair{"mtl", Format::Mtl},
+          std::pair{"nff", Format::Nff}, std::pair{"ply", Format::Ply}}) {
+        if (!fs::is_directory(root / dir)) continue;
+        for (const auto& entry : fs::directory_iterator(root / dir)) {
+            ++inputs;
+            EXPECT_EQ(check_load(format, read_file(entry.path())), "")
+                << entry.path().string();
+        }
+    }
+    EXPECT_GT(inputs, 0) << "no regression inputs under " << root.string();
+}
+
 }  // namespace
 }  // namespace lcts
