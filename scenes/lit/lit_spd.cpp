@@ -25,7 +25,10 @@ void write_lit_spd(spd::SpdScene scene, int size, const std::filesystem::path& o
         faces.push_back(p);
         box.extend(g.bounds(p));
     }
-    if (faces.empty()) throw std::invalid_argument(name + " has no polygons to light");
+    if (faces.empty())
+        throw InputError("", 0,
+                         "SPD " + name + " has no polygons to light (use mount, tetra, "
+                                         "gears or teapot)");
     const Vec3 up = parsed.camera ? Vec3(parsed.camera->up.normalized()) : Vec3::UnitZ();
     int axis = 0;
     up.cwiseAbs().maxCoeff(&axis);

@@ -14,7 +14,8 @@ namespace lcts::scenes {
 /// concave ones into convex patches); the light is a downward-facing square of
 /// half the scene's horizontal extent, a fifth of the extent above its top;
 /// the NFF camera is kept. Throws std::invalid_argument for a size out of
-/// range or a scene without polygons.
+/// range and lcts::InputError for a scene without polygons (lattice, balls,
+/// rings, tree).
 void write_lit_spd(spd::SpdScene scene, int size, const std::filesystem::path& obj_path);
 
 }  // namespace lcts::scenes
