@@ -1,4 +1,4 @@
-#include "radiosity/form_factor.h"
+#include "lcts/viewfactor/form_factor.h"
 
 #include <algorithm>
 #include <array>
@@ -9,10 +9,7 @@
 #include "lcts/geometry/primitives.h"
 #include "lcts/visibility/oracle.h"
 
-namespace radiosity {
-
-using lcts::Vec3;
-using lcts::Vec3d;
+namespace lcts {
 
 double point_polygon_form_factor(const Vec3d& x, const Vec3d& n,
                                  std::span<const Vec3> poly, const Vec3d& poly_normal) {
@@ -166,4 +163,4 @@ FormFactorEstimate element_form_factor(std::span<const Vec3> recv,
     return est;
 }
 
-}  // namespace radiosity
+}  // namespace lcts
