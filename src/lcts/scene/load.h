@@ -55,8 +55,10 @@ Scene load_nff(std::istream& in, const std::string& name);
 /// names and line numbers). Faces keep their polygons: a triangle becomes a
 /// Triangle primitive, a face with more vertices one Polygon primitive.
 /// Supported: `v`, `f` (v, v/t, v//n, v/t/n, negative indices), `mtllib`,
-/// `usemtl`; ignored: `vt`, `vn`, `vp`, `g`, `o`, `s`, `l`, `p` and other
-/// grouping/display statements; free-form geometry is rejected.
+/// `usemtl`, `o` and `g` (kept as Scene::prim_object / prim_group; the names of
+/// a `g` with several are joined by blanks, a bare `g` is group "default",
+/// faces before any `o` or `g` have kNoName); ignored: `vt`, `vn`, `vp`, `s`,
+/// `l`, `p` and other display statements; free-form geometry is rejected.
 /// `mtllib` files are opened relative to `mtl_dir`; a missing one throws
 /// InputError at the `mtllib` line, an unknown `usemtl` name at its line.
 ///

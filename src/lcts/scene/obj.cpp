@@ -83,8 +83,22 @@ class ObjParser {
             if (it == m_material_of.end())
                 fail("unknown material '" + detail::printable(mname) + "'");
             m_current = static_cast<std::int64_t>(it->second);
-        } else if (key == "g" || key == "o" || key == "s" || key == "mg" || key == "l" ||
-                   key == "p" || key == "usemap" || key == "maplib" || key == "lod" ||
+        } else if (key == "o" || key == "g") {
+            // `o name`, `g name...` (several group names are kept as one, joined
+            // by blanks; a bare `g` is OBJ's "default" group).
+            std::string gname;
+            for (std::size_t i = 1; i < w.size(); ++i) {
+                if (i > 1) gname += ' ';
+                gname += w[i];
+            }
+            if (gname.empty()) gname = key == "g" ? "default" : "";
+            if (key == "o")
+                m_object =
+                    gname.empty() ? kNoName : name_index(m_scene.object_names, gname);
+            else
+                m_group = name_index(m_scene.group_names, gname);
+        } else if (key == "s" || key == "mg" || key == "l" || key == "p" ||
+                   key == "usemap" || key == "maplib" || key == "lod" ||
                    key == "shadow_obj" || key == "trace_obj" || key == "bevel" ||
                    key == "c_interp" || key == "d_interp") {
             // Grouping, smoothing, lines, points and display attributes: ignored.
@@ -197,6 +211,19 @@ class ObjParser {
         }
         m_scene.prim_material.push_back(static_cast<std::uint32_t>(m_current));
         m_scene.prim_line.push_back(static_cast<std::uint32_t>(m_line));
+        m_scene.prim_object.push_back(m_object);
+        m_scene.prim_group.push_back(m_group);
+    }
+
+    // The index of `name` in `names`, appended when new.
+    std::uint32_t name_index(std::vector<std::string>& names, const std::string& name) {
+        auto& index = &names == &m_scene.object_names ? m_object_of : m_group_of;
+        const auto it = index.find(name);
+        if (it != index.end()) return it->second;
+        const auto k = static_cast<std::uint32_t>(names.size());
+        names.push_back(name);
+        index.emplace(name, k);
+        return k;
     }
 
     void load_library(const std::string& file) {
@@ -225,6 +252,8 @@ class ObjParser {
     std::map<std::string, std::uint32_t> m_material_of;
     std::set<std::string> m_libraries;
     std::int64_t m_current = -1;  // current material, -1: none yet
+    std::uint32_t m_object = kNoName, m_group = kNoName;  // current `o` and `g`
+    std::map<std::string, std::uint32_t> m_object_of, m_group_of;
     std::vector<Vec3> m_face;
 };
 

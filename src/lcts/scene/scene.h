@@ -43,11 +43,20 @@ struct PointLight {
     Vec3 color = Vec3::Ones();
 };
 
+/// The name index of a primitive without an object or group name.
+inline constexpr std::uint32_t kNoName = 0xffffffffu;
+
 struct Scene {
     std::string source;  ///< file the scene came from, or a built-in name
     Geometry geometry;
     std::vector<std::uint32_t> prim_material;  ///< material index per primitive
     std::vector<std::uint32_t> prim_line;      ///< source line per primitive (0: none)
+    /// Names of the OBJ objects (`o`) and groups (`g`) primitives belong to.
+    std::vector<std::string> object_names, group_names;
+    /// Per primitive: index into object_names / group_names, or kNoName. Each
+    /// vector is either empty (the format has no such names: NFF, PLY,
+    /// generated scenes) or holds one entry per primitive.
+    std::vector<std::uint32_t> prim_object, prim_group;
     std::vector<Material> materials;
     std::optional<Camera> camera;
     std::vector<PointLight> lights;
