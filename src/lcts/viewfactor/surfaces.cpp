@@ -1,0 +1,166 @@
+#include "lcts/viewfactor/surfaces.h"
+
+#include <filesystem>
+#include <map>
+
+#include "lcts/scene/load_util.h"
+#include "lcts/visibility/embree_scene.h"
+
+namespace lcts {
+namespace {
+
+bool convex(std::span<const Vec3> v, const Vec3d& normal) {
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3d a = v[i].cast<double>(), b = v[(i + 1) % n].cast<double>();
+        const Vec3d c = v[(i + 2) % n].cast<double>();
+        const Vec3d e0 = b - a, e1 = c - b;
+        if (e0.cross(e1).dot(normal) < -1e-9 * e0.norm() * e1.norm()) return false;
+    }
+    return true;
+}
+
+void add_piece(SurfaceSet& set, std::uint32_t surface, std::uint32_t prim,
+               std::vector<Vec3> verts) {
+    const Vec3d n = newell_normal(verts);
+    const double len = n.norm();
+    if (!(len > 0.0)) return;
+    SurfacePiece piece;
+    piece.vertices = std::move(verts);
+    piece.normal = n / len;
+    piece.area = 0.5 * len;
+    piece.prim = prim;
+    piece.surface = surface;
+    set.surfaces[surface].area += piece.area;
+    set.surfaces[surface].pieces.push_back(static_cast<std::uint32_t>(set.pieces.size()));
+    set.pieces.push_back(std::move(piece));
+}
+
+// Cuts primitive `prim` into convex pieces of surface `surface`.
+void add_primitive(SurfaceSet& set, const Geometry& g, std::uint32_t surface,
+                   std::uint32_t prim) {
+    if (g.type(prim) == PrimType::Triangle) {
+        const Triangle& t = g.triangle(prim);
+        add_piece(set, surface, prim, {t.v0, t.v0 + t.e1, t.v0 + t.e2});
+        return;
+    }
+    const std::span<const Vec3> v = g.polygon_vertices(prim);
+    const Vec3d normal = newell_normal(v);
+    if (convex(v, normal)) {
+        add_piece(set, surface, prim, std::vector<Vec3>(v.begin(), v.end()));
+        return;
+    }
+    const Polygon& poly = g.polygon(prim);
+    for (const auto& t : EmbreeScene::triangulate(v, poly.axis_u, poly.axis_v))
+        add_piece(set, surface, prim, {v[t[0]], v[t[1]], v[t[2]]});
+}
+
+std::uint32_t name_at(const std::vector<std::uint32_t>& index, std::uint32_t prim) {
+    return prim < index.size() ? index[prim] : kNoName;
+}
+
+}  // namespace
+
+std::string_view grouping_name(SurfaceGrouping grouping) {
+    switch (grouping) {
+        case SurfaceGrouping::Object:
+            return "object";
+        case SurfaceGrouping::Group:
+            return "group";
+        case SurfaceGrouping::Material:
+            return "material";
+        case SurfaceGrouping::Polygon:
+            return "polygon";
+    }
+    return "object";
+}
+
+std::optional<SurfaceGrouping> parse_grouping(std::string_view name) {
+    for (SurfaceGrouping g : {SurfaceGrouping::Object, SurfaceGrouping::Group,
+                              SurfaceGrouping::Material, SurfaceGrouping::Polygon})
+        if (grouping_name(g) == name) return g;
+    return std::nullopt;
+}
+
+SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {
+    const Geometry& g = scene.geometry;
+    const bool ply =
+        detail::to_lower(std::filesystem::path(scene.source).extension().string()) ==
+        ".ply";
+    SurfaceSet set;
+    std::map<std::string, std::uint32_t> surface_of;
+    std::map<std::string, int> faces_of;  // faces seen per object/group name
+    for (std::uint32_t prim = 0; prim < g.size(); ++prim) {
+        const PrimType type = g.type(prim);
+        if (type == PrimType::Sphere || type == PrimType::Cone) continue;
+        const std::uint32_t obj = name_at(scene.prim_object, prim);
+        const std::uint32_t grp = name_at(scene.prim_group, prim);
+        const std::string* owner = nullptr;  // the object or group name, if any
+        if (grouping == SurfaceGrouping::Group && grp != kNoName)
+            owner = &scene.group_names[grp];
+        else if (obj != kNoName)
+            owner = &scene.object_names[obj];
+        else if (grp != kNoName)
+            owner = &scene.group_names[grp];
+        std::string alone;
+        if (owner) {
+            alone = *owner + "." + std::to_string(++faces_of[*owner]);
+        } else if (ply) {
+            alone = "face" + std::to_string(prim);
+        } else if (prim < scene.prim_line.size() && scene.prim_line[prim] > 0) {
+            alone = "line" + std::to_string(scene.prim_line[prim]);
+        } else {
+            alone = "prim" + std::to_string(prim);
+        }
+
+        std::string name;
+        bool merge = true;
+        switch (grouping) {
+            case SurfaceGrouping::Object:
+            case SurfaceGrouping::Group:
+                name = owner ? *owner : alone;
+                merge = owner != nullptr;
+                break;
+            case SurfaceGrouping::Material:
+                name = scene.material_of(prim).name;
+                break;
+            case SurfaceGrouping::Polygon:
+                name = alone;
+                merge = false;
+                break;
+        }
+        auto it = surface_of.find(name);
+        if (it != surface_of.end() && !merge) {
+            // A standalone name seen before (two primitives on one line).
+            for (int k = 2;; ++k) {
+                const std::string unique = name + "#" + std::to_string(k);
+                if (!surface_of.count(unique)) {
+                    name = unique;
+                    break;
+                }
+            }
+            it = surface_of.end();
+        }
+        std::uint32_t surface;
+        if (it == surface_of.end()) {
+            surface = static_cast<std::uint32_t>(set.surfaces.size());
+            surface_of.emplace(name, surface);
+            set.surfaces.push_back({name, 0.0, 1.0, {}});
+        } else {
+            surface = it->second;
+        }
+        add_primitive(set, g, surface, prim);
+    }
+    // Surfaces whose every piece had zero area are dropped.
+    std::vector<Surface> kept;
+    std::vector<std::uint32_t> renumber(set.surfaces.size(), 0);
+    for (std::size_t s = 0; s < set.surfaces.size(); ++s) {
+        renumber[s] = static_cast<std::uint32_t>(kept.size());
+        if (!set.surfaces[s].pieces.empty()) kept.push_back(std::move(set.surfaces[s]));
+    }
+    for (SurfacePiece& p : set.pieces) p.surface = renumber[p.surface];
+    set.surfaces = std::move(kept);
+    return set;
+}
+
+}  // namespace lcts
