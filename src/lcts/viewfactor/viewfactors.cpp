@@ -1,0 +1,414 @@
+#include "lcts/viewfactor/viewfactors.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "lcts/viewfactor/polygon_form_factor.h"
+
+namespace lcts {
+namespace {
+
+// A convex polygon in both precisions: float for the oracle, double for the
+// contour integral.
+struct Poly {
+    std::vector<Vec3> f;
+    std::vector<Vec3d> d;
+    std::uint32_t prim = kNoPrimitive;
+    double area = 0.0;
+};
+
+Poly make_poly(std::vector<Vec3d> d, std::uint32_t prim) {
+    Poly p;
+    p.f.reserve(d.size());
+    for (const Vec3d& v : d) p.f.push_back(v.cast<float>());
+    p.area = polygon_area(d);
+    p.d = std::move(d);
+    p.prim = prim;
+    return p;
+}
+
+// Splits a convex polygon in two across its longest extent along an edge
+// direction, at the middle of that extent.
+std::pair<Poly, Poly> split(const Poly& p) {
+    const std::size_t n = p.d.size();
+    Vec3d axis = Vec3d::UnitX();
+    double best = -1.0, lo_best = 0.0, hi_best = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3d e = p.d[(i + 1) % n] - p.d[i];
+        if (!(e.norm() > 0.0)) continue;
+        const Vec3d u = e.normalized();
+        double lo = INFINITY, hi = -INFINITY;
+        for (const Vec3d& v : p.d) {
+            lo = std::min(lo, u.dot(v));
+            hi = std::max(hi, u.dot(v));
+        }
+        if (hi - lo > best) {
+            best = hi - lo;
+            axis = u;
+            lo_best = lo;
+            hi_best = hi;
+        }
+    }
+    const double cut = 0.5 * (lo_best + hi_best);
+    std::vector<Vec3d> a, b;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3d& x = p.d[i];
+        const Vec3d& y = p.d[(i + 1) % n];
+        const double dx = axis.dot(x) - cut, dy = axis.dot(y) - cut;
+        if (dx <= 0.0) a.push_back(x);
+        if (dx >= 0.0) b.push_back(x);
+        if ((dx < 0.0 && dy > 0.0) || (dx > 0.0 && dy < 0.0)) {
+            const Vec3d m = x + (dx / (dx - dy)) * (y - x);
+            a.push_back(m);
+            b.push_back(m);
+        }
+    }
+    return {make_poly(std::move(a), p.prim), make_poly(std::move(b), p.prim)};
+}
+
+struct PairResult {
+    std::uint32_t q = 0;
+    double visible = 0.0;   // exchange area with occlusion
+    double variance = 0.0;  // squared error bound of `visible`
+};
+
+struct Work {
+    OracleCounters counters;
+    std::uint64_t leaves = 0;
+};
+
+class Refiner {
+  public:
+    Refiner(const VisibilityOracle& oracle, const ViewFactorParams& params)
+        : m_oracle(oracle), m_params(params) {}
+
+    // Adds the visible exchange area of receiver `r` ← source `s` (unoccluded
+    // exchange area `g`) to `out`, refining while the bound exceeds `budget`.
+    void refine(const Poly& r, const Poly& s, double g, double budget, int depth,
+                const OracleState* parent, std::uint64_t seed, PairResult& out,
+                Work& work) const {
+        VisibilityQuery q;
+        q.receiver = {r.f, r.prim};
+        q.source = {s.f, s.prim};
+        q.samples = m_params.rays;
+        q.seed = seed;
+        q.parent = parent;
+        q.want_state = depth < m_params.max_depth;
+        OracleCounters c;
+        const VisibilityAnswer a = m_oracle.query(q, c);
+        const bool exact = c.links_without_rays > 0;
+        work.counters += c;
+        const double v = a.visibility;
+        if (exact) {
+            out.visible += g * v;
+            ++work.leaves;
+            return;
+        }
+        // Standard error of the sampled visibility; an answer every segment
+        // agrees on counts as exact (the sample pattern sets what can be missed).
+        const double n = m_params.rays;
+        const double bound = g * std::sqrt(v * (1.0 - v) / n);
+        if (bound <= budget || depth >= m_params.max_depth) {
+            out.visible += g * v;
+            out.variance += bound * bound;
+            ++work.leaves;
+            return;
+        }
+        // Split the larger polygon; the halves' errors add in quadrature.
+        const double child_budget = budget * std::sqrt(0.5);
+        std::uint64_t st = seed;
+        if (r.area >= s.area) {
+            const auto [a0, a1] = split(r);
+            const double g0 = polygon_exchange_area(a0.d, s.d);
+            const double g1 = polygon_exchange_area(a1.d, s.d);
+            if (g0 > 0.0)
+                refine(a0, s, g0, child_budget, depth + 1, a.state.get(), splitmix64(st),
+                       out, work);
+            if (g1 > 0.0)
+                refine(a1, s, g1, child_budget, depth + 1, a.state.get(), splitmix64(st),
+                       out, work);
+        } else {
+            const auto [b0, b1] = split(s);
+            const double g0 = polygon_exchange_area(r.d, b0.d);
+            const double g1 = polygon_exchange_area(r.d, b1.d);
+            if (g0 > 0.0)
+                refine(r, b0, g0, child_budget, depth + 1, a.state.get(), splitmix64(st),
+                       out, work);
+            if (g1 > 0.0)
+                refine(r, b1, g1, child_budget, depth + 1, a.state.get(), splitmix64(st),
+                       out, work);
+        }
+    }
+
+  private:
+    const VisibilityOracle& m_oracle;
+    const ViewFactorParams& m_params;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::string_view enforcement_name(Enforcement e) {
+    switch (e) {
+        case Enforcement::None:
+            return "none";
+        case Enforcement::Reciprocity:
+            return "reciprocity";
+        case Enforcement::Closure:
+            return "closure";
+    }
+    return "none";
+}
+
+std::optional<Enforcement> parse_enforcement(std::string_view name) {
+    for (Enforcement e :
+         {Enforcement::None, Enforcement::Reciprocity, Enforcement::Closure})
+        if (enforcement_name(e) == name) return e;
+    return std::nullopt;
+}
+
+ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,
+                                      const KdTree* tree,
+                                      const ViewFactorParams& params) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = set.surfaces.size();
+    const std::size_t np = set.pieces.size();
+    ViewFactorMatrix m;
+    for (const Surface& s : set.surfaces) {
+        m.names.push_back(s.name);
+        m.area.push_back(s.area);
+        m.emissivity.push_back(s.emissivity);
+    }
+    m.F.assign(n * n, 0.0);
+    m.bound.assign(n * n, 0.0);
+
+    std::vector<Poly> pieces;
+    pieces.reserve(np);
+    for (const SurfacePiece& p : set.pieces) {
+        std::vector<Vec3d> d;
+        for (const Vec3& v : p.vertices) d.push_back(v.cast<double>());
+        pieces.push_back(make_poly(std::move(d), p.prim));
+    }
+
+    // Pass 1: exact unoccluded exchange areas of every piece pair p < q.
+    std::vector<std::vector<std::pair<std::uint32_t, double>>> unoccluded(np);
+    tbb::parallel_for(std::size_t(0), np, [&](std::size_t p) {
+        for (std::size_t q = p + 1; q < np; ++q) {
+            const double g = polygon_exchange_area(pieces[p].d, pieces[q].d);
+            if (g > 0.0) unoccluded[p].emplace_back(static_cast<std::uint32_t>(q), g);
+        }
+    });
+    std::vector<double> surface_g(n * n, 0.0);
+    for (std::size_t p = 0; p < np; ++p) {
+        const std::size_t i = set.pieces[p].surface;
+        for (const auto& [q, g] : unoccluded[p]) {
+            const std::size_t j = set.pieces[q].surface;
+            surface_g[i * n + j] += g;
+            if (i != j) surface_g[j * n + i] += g;
+        }
+    }
+
+    // Pass 2: visibility, refined per piece pair within its share of the budget.
+    const std::unique_ptr<VisibilityOracle> oracle =
+        make_visibility_oracle(params.visibility, geometry, tree);
+    const Refiner refiner(*oracle, params);
+    std::vector<std::vector<PairResult>> results(np);
+    std::vector<Work> work(np);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, np, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t p = range.begin(); p != range.end(); ++p) {
+                const std::size_t i = set.pieces[p].surface;
+                for (const auto& [q, g] : unoccluded[p]) {
+                    const std::size_t j = set.pieces[q].surface;
+                    const double total = surface_g[i * n + j];
+                    const double budget = params.eps * std::min(m.area[i], m.area[j]) *
+                                          std::sqrt(g / total);
+                    std::uint64_t seed = (static_cast<std::uint64_t>(p) << 32) ^ q;
+                    PairResult r;
+                    r.q = q;
+                    refiner.refine(pieces[p], pieces[q], g, budget, 0, nullptr,
+                                   splitmix64(seed), r, work[p]);
+                    results[p].push_back(r);
+                }
+            }
+        });
+
+    // Reduce in a fixed order (independent of threads).
+    std::vector<double> exchange(n * n, 0.0), variance(n * n, 0.0);
+    for (std::size_t p = 0; p < np; ++p) {
+        const std::size_t i = set.pieces[p].surface;
+        for (const PairResult& r : results[p]) {
+            const std::size_t j = set.pieces[r.q].surface;
+            exchange[i * n + j] += r.visible;
+            variance[i * n + j] += r.variance;
+            if (i != j) {
+                exchange[j * n + i] += r.visible;
+                variance[j * n + i] += r.variance;
+            } else {
+                // Both orders of a pair within one surface count.
+                exchange[i * n + j] += r.visible;
+                variance[i * n + j] += 3.0 * r.variance;
+            }
+        }
+        m.stats.piece_pairs += unoccluded[p].size();
+        m.stats.leaf_links += work[p].leaves;
+        m.stats.rays += work[p].counters.rays;
+        m.stats.queries += work[p].counters.links;
+        m.stats.decided_without_rays += work[p].counters.links_without_rays;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = 0; j < n; ++j) {
+            m.f(i, j) = exchange[i * n + j] / m.area[i];
+            m.bound[i * n + j] = std::sqrt(variance[i * n + j]) / m.area[i];
+            if (m.bound[i * n + j] > params.eps * (1.0 + 1e-9)) ++m.stats.pairs_above_eps;
+        }
+    }
+    m.stats.seconds = seconds_since(t0);
+    return m;
+}
+
+namespace {
+
+std::vector<double> row_sums(const ViewFactorMatrix& m) {
+    const std::size_t n = m.size();
+    std::vector<double> s(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) s[i] += m.f(i, j);
+    return s;
+}
+
+std::vector<double> reciprocity_errors(const ViewFactorMatrix& m) {
+    const std::size_t n = m.size();
+    std::vector<double> e(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = 0; j < n; ++j) {
+            const double a = m.area[i] * m.f(i, j), b = m.area[j] * m.f(j, i);
+            const double big = std::max(a, b);
+            if (big > 0.0) e[i] = std::max(e[i], std::abs(a - b) / big);
+        }
+    }
+    return e;
+}
+
+double max_abs_deviation(const std::vector<double>& v, double target) {
+    double e = 0.0;
+    for (double x : v) e = std::max(e, std::abs(x - target));
+    return e;
+}
+
+double max_of(const std::vector<double>& v) {
+    double e = 0.0;
+    for (double x : v) e = std::max(e, x);
+    return e;
+}
+
+// Least-squares closure of the symmetric exchange areas (see the header).
+void close_rows(ViewFactorMatrix& m, std::vector<std::size_t>& unclosable) {
+    const std::size_t n = m.size();
+    std::vector<double> w(n * n, 0.0);  // E⁰, symmetric
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+            w[i * n + j] = 0.5 * (m.area[i] * m.f(i, j) + m.area[j] * m.f(j, i));
+    std::vector<double> e = w;
+    for (int round = 0; round < 100; ++round) {
+        // Free entries are those of w still > 0; rows without any cannot move.
+        std::vector<double> diag(n, 0.0), rhs(n, 0.0);
+        std::vector<Eigen::Triplet<double>> trip;
+        for (std::size_t i = 0; i < n; ++i) {
+            rhs[i] = m.area[i];
+            for (std::size_t j = 0; j < n; ++j) {
+                const double wij = w[i * n + j];
+                rhs[i] -= wij;
+                if (wij <= 0.0) continue;
+                diag[i] += (i == j ? 2.0 : 1.0) * wij;
+                if (i != j)
+                    trip.emplace_back(static_cast<int>(i), static_cast<int>(j), wij);
+            }
+        }
+        double scale = 0.0;
+        for (double d : diag) scale = std::max(scale, d);
+        for (std::size_t i = 0; i < n; ++i)
+            trip.emplace_back(static_cast<int>(i), static_cast<int>(i),
+                              diag[i] > 0.0 ? diag[i] + 1e-13 * scale : 1.0);
+        Eigen::SparseMatrix<double> a(static_cast<int>(n), static_cast<int>(n));
+        a.setFromTriplets(trip.begin(), trip.end());
+        Eigen::VectorXd b(static_cast<int>(n));
+        for (std::size_t i = 0; i < n; ++i)
+            b[static_cast<int>(i)] = diag[i] > 0.0 ? rhs[i] : 0.0;
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(a);
+        Eigen::VectorXd lambda = solver.solve(b);
+        if (solver.info() != Eigen::Success) lambda.setZero();
+        bool negative = false;
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t j = 0; j < n; ++j) {
+                const double wij = w[i * n + j];
+                if (wij <= 0.0) {
+                    e[i * n + j] = 0.0;
+                    continue;
+                }
+                const double v = wij * (1.0 + lambda[static_cast<int>(i)] +
+                                        lambda[static_cast<int>(j)]);
+                e[i * n + j] = v;
+                if (v < 0.0) negative = true;
+            }
+        }
+        if (!negative) break;
+        // Fix the entries that went negative at 0 and solve again.
+        for (std::size_t k = 0; k < n * n; ++k)
+            if (e[k] < 0.0) w[k] = e[k] = 0.0;
+    }
+    unclosable.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        bool any = false;
+        for (std::size_t j = 0; j < n; ++j) {
+            m.f(i, j) = std::max(0.0, e[i * n + j]) / m.area[i];
+            any = any || e[i * n + j] > 0.0;
+        }
+        if (!any) unclosable.push_back(i);
+    }
+}
+
+}  // namespace
+
+ViewFactorReport enforce_view_factors(ViewFactorMatrix& m, Enforcement e) {
+    ViewFactorReport r;
+    r.enforce = e;
+    const std::size_t n = m.size();
+    r.row_sum_before = row_sums(m);
+    r.reciprocity_before = reciprocity_errors(m);
+    for (std::size_t i = 0; i < n; ++i) {
+        double b = 0.0;
+        for (std::size_t j = 0; j < n; ++j) b += m.bound[i * n + j];
+        r.max_row_sum_bound = std::max(r.max_row_sum_bound, b);
+    }
+    if (e == Enforcement::Reciprocity) {
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t j = i + 1; j < n; ++j) {
+                const double x = 0.5 * (m.area[i] * m.f(i, j) + m.area[j] * m.f(j, i));
+                m.f(i, j) = x / m.area[i];
+                m.f(j, i) = x / m.area[j];
+            }
+        }
+    } else if (e == Enforcement::Closure) {
+        close_rows(m, r.unclosable);
+    }
+    r.row_sum_after = row_sums(m);
+    r.reciprocity_after = reciprocity_errors(m);
+    r.max_row_sum_error_before = max_abs_deviation(r.row_sum_before, 1.0);
+    r.max_row_sum_error_after = max_abs_deviation(r.row_sum_after, 1.0);
+    r.max_reciprocity_error_before = max_of(r.reciprocity_before);
+    r.max_reciprocity_error_after = max_of(r.reciprocity_after);
+    return r;
+}
+
+}  // namespace lcts
