@@ -12,5 +12,6 @@ void add_render_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
 void add_spd_command(CLI::App& app);
 void add_scene_command(CLI::App& app);
+void add_viewfactors_command(CLI::App& app);
 
 }  // namespace radiosity::cmd
