@@ -110,12 +110,34 @@ class Refiner {
             ++work.leaves;
             return;
         }
-        // Standard error of the sampled visibility; an answer every segment
-        // agrees on counts as exact (the sample pattern sets what can be missed).
+        // Standard error of the sampled visibility. An answer every segment
+        // agrees on counts as exact at the top level; below a partly visible
+        // link (near a shadow boundary) it gets the error of the Laplace
+        // estimate (k + 1)/(n + 2) instead, so refinement follows the boundary.
         const double n = m_params.rays;
-        const double bound = g * std::sqrt(v * (1.0 - v) / n);
-        if (bound <= budget || depth >= m_params.max_depth) {
+        double var = v * (1.0 - v);
+        if (var <= 0.0 && depth > 0) {
+            const double p = (v * n + 1.0) / (n + 2.0);
+            var = p * (1.0 - p);
+        }
+        const double bound = g * std::sqrt(var / n);
+        if (depth >= m_params.max_depth) {
             out.visible += g * v;
+            out.variance += bound * bound;
+            ++work.leaves;
+            return;
+        }
+        if (bound <= budget) {
+            // The samples that chose to stop here would bias the estimate
+            // toward uniform answers: estimate the leaf from fresh samples.
+            std::uint64_t fresh = seed ^ 0x5bd1e995u;
+            q.seed = splitmix64(fresh);
+            q.parent = a.state.get();
+            q.want_state = false;
+            OracleCounters c2;
+            const double v2 = m_oracle.query(q, c2).visibility;
+            work.counters += c2;
+            out.visible += g * v2;
             out.variance += bound * bound;
             ++work.leaves;
             return;
