@@ -1,5 +1,6 @@
 #include "lcts/viewfactor/vs3.h"
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -35,14 +36,18 @@ class Vs3Parser {
     }
 
     double number(std::string_view token, const char* what) const {
-        float v = 0.0f;
-        const detail::NumberStatus s = detail::parse_float(token, v);
+        // Validate as the other loaders do, then read in double precision.
+        float check = 0.0f;
+        const detail::NumberStatus s = detail::parse_float(token, check);
         if (s == detail::NumberStatus::NotFinite)
             fail(std::string("non-finite ") + what + " '" + detail::printable(token) +
                  "'");
         if (s != detail::NumberStatus::Ok)
             fail(std::string("expected ") + what + ", got '" + detail::printable(token) +
                  "'");
+        if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+        double v = check;
+        std::from_chars(token.data(), token.data() + token.size(), v);
         return v;
     }
 
