@@ -170,4 +170,40 @@ TEST_F(ViewFactorCli, BadInputLeavesOutputsUntouched) {
     EXPECT_FALSE(fs::exists(m_dir / "out.xyz"));
 }
 
+TEST_F(ViewFactorCli, ExchangeInTheCube) {
+    write(m_dir / "cube.vs3", kCubeVs3);
+    write(m_dir / "props.csv", "name,emissivity\nfloor,0.5\n");
+    RunResult r = run("exchange " + path("cube.vs3") + " --temperature '*=300'" +
+                      " --temperature floor=400 --properties " + path("props.csv") +
+                      " -o " + path("q.json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const nlohmann::json j = nlohmann::json::parse(read(m_dir / "q.json"));
+    ASSERT_EQ(j["surfaces"].size(), 6u);
+    EXPECT_EQ(j["surfaces"][0]["name"], "floor");
+    EXPECT_EQ(j["surfaces"][0]["emissivity"], 0.5);
+    EXPECT_EQ(j["surfaces"][1]["emissivity"], 0.9);
+    double sum = 0.0;
+    for (const auto& s : j["surfaces"]) sum += s["net_flow"].get<double>();
+    const double q0 = j["surfaces"][0]["net_flow"].get<double>();
+    EXPECT_GT(q0, 100.0);
+    EXPECT_NEAR(sum, 0.0, 1e-9 * q0);
+
+    write(m_dir / "q.csv", "keep me\n");
+    r = run("exchange " + path("cube.vs3") + " --temperature roof=300 -o " +
+            path("q.csv"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("no surface named 'roof'"), std::string::npos) << r.output;
+    r = run("exchange " + path("cube.vs3") + " --temperature floor=300 -o " +
+            path("q.csv"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("no temperature for surface 'ceiling'"), std::string::npos);
+    write(m_dir / "bad.csv", "name,temperature\nfloor,hot\n");
+    r = run("exchange " + path("cube.vs3") + " --properties " + path("bad.csv") + " -o " +
+            path("q.csv"));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("bad.csv:2: bad temperature 'hot'"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(read(m_dir / "q.csv"), "keep me\n");
+}
+
 }  // namespace

@@ -13,5 +13,6 @@ void add_solve_command(CLI::App& app);
 void add_spd_command(CLI::App& app);
 void add_scene_command(CLI::App& app);
 void add_viewfactors_command(CLI::App& app);
+void add_exchange_command(CLI::App& app);
 
 }  // namespace radiosity::cmd

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     radiosity::cmd::add_render_command(app);
     radiosity::cmd::add_solve_command(app);
     radiosity::cmd::add_viewfactors_command(app);
+    radiosity::cmd::add_exchange_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {  // --help and friends

@@ -1,0 +1,116 @@
+#include "radiosity/cmd/viewfactor_common.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+
+#include "lcts/kdtree/kdtree.h"
+#include "lcts/scene/error.h"
+#include "lcts/scene/load.h"
+#include "lcts/scene/load_util.h"
+#include "lcts/viewfactor/vs3.h"
+
+namespace radiosity::cmd {
+
+void add_view_factor_options(CLI::App* sub, ViewFactorInput& in) {
+    sub->add_option("scene", in.scene, "Scene file (.obj, .nff, .ply, .vs3)")->required();
+    sub->add_option("--surfaces", in.surfaces,
+                    "One surface per OBJ object, group, material or polygon")
+        ->capture_default_str();
+    sub->add_option("--visibility", in.visibility,
+                    "Visibility oracle: kd, embree, rope, shaft or hlcts")
+        ->capture_default_str();
+    sub->add_option("--eps", in.eps,
+                    "Target error of each F_ij from visibility (absolute; default 1e-4, "
+                    "or the .vs3 file's eps)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--rays", in.rays, "Visibility segments per oracle query")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+    sub->add_option("--max-depth", in.max_depth,
+                    "Binary subdivisions of one pair of input polygons")
+        ->check(CLI::Range(0, 40))
+        ->capture_default_str();
+    sub->add_option("--enforce", in.enforce,
+                    "none, reciprocity or closure (default: closure for an enclosure, "
+                    "else none)");
+    sub->add_flag("--enclosure", in.enclosure,
+                  "The surfaces form an enclosure (rows should sum to 1)");
+    sub->add_option("--threads", in.threads, "Threads (0: all)")
+        ->check(CLI::Range(0, 1024));
+}
+
+ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::optional<lcts::VisibilityMethod> method =
+        lcts::parse_method(in.visibility);
+    if (!method)
+        throw CLI::ValidationError(
+            "--visibility",
+            "unknown method '" + in.visibility + "' (kd, embree, rope, shaft, hlcts)");
+    const std::optional<lcts::SurfaceGrouping> grouping =
+        lcts::parse_grouping(in.surfaces);
+    if (!grouping)
+        throw CLI::ValidationError(
+            "--surfaces",
+            "unknown grouping '" + in.surfaces + "' (object, group, material, polygon)");
+    std::optional<lcts::Enforcement> enforce;
+    if (!in.enforce.empty()) {
+        enforce = lcts::parse_enforcement(in.enforce);
+        if (!enforce)
+            throw CLI::ValidationError("--enforce", "unknown enforcement '" + in.enforce +
+                                                        "' (none, reciprocity, closure)");
+    }
+    std::optional<tbb::global_control> limit;
+    if (in.threads > 0)
+        limit.emplace(tbb::global_control::max_allowed_parallelism, in.threads);
+
+    // Load the scene and its surfaces.
+    lcts::Scene scene;
+    lcts::SurfaceSet surfaces;
+    bool enclosure = in.enclosure;
+    double eps = lcts::ViewFactorParams{}.eps;
+    const std::string ext =
+        lcts::detail::to_lower(std::filesystem::path(in.scene).extension().string());
+    if (ext == ".vs3") {
+        if (in.surfaces != "object")
+            throw CLI::ValidationError("--surfaces",
+                                       "a .vs3 file names its own surfaces");
+        lcts::Vs3File file = lcts::load_vs3_file(in.scene);
+        scene = std::move(file.scene);
+        surfaces = std::move(file.surfaces);
+        enclosure = enclosure || file.control.enclosure;
+        eps = file.control.eps;
+    } else {
+        scene = lcts::load_scene(in.scene);
+        surfaces = lcts::make_surfaces(scene, *grouping);
+    }
+    if (in.eps > 0.0) eps = in.eps;
+    if (surfaces.surfaces.empty())
+        throw lcts::InputError(in.scene, 0, "no surfaces (only spheres and cones?)");
+
+    lcts::ViewFactorParams params;
+    params.visibility = *method;
+    params.eps = eps;
+    params.rays = in.rays;
+    params.max_depth = in.max_depth;
+    const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
+    ComputedViewFactors out;
+    out.matrix = lcts::compute_view_factors(surfaces, scene.geometry, &tree, params);
+    const lcts::Enforcement e =
+        enforce ? *enforce
+                : (enclosure ? lcts::Enforcement::Closure : lcts::Enforcement::None);
+    out.report = lcts::enforce_view_factors(out.matrix, e);
+    out.info.scene = in.scene;
+    out.info.visibility = std::string(lcts::method_name(*method));
+    out.info.surfaces = ext == ".vs3" ? "vs3" : in.surfaces;
+    out.info.eps = eps;
+    out.info.enclosure = enclosure;
+    out.info.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace radiosity::cmd
