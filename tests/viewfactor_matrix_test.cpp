@@ -279,8 +279,8 @@ TEST(ViewFactorMatrix, DeterministicAcrossRuns) {
     const lcts::Scene scene = obj(kCube);
     const lcts::SurfaceSet set =
         lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
-    const auto a = compute(scene, set, lcts::VisibilityMethod::Kd);
-    const auto b = compute(scene, set, lcts::VisibilityMethod::Kd);
+    const auto a = compute(scene, set, lcts::VisibilityMethod::Shaft);
+    const auto b = compute(scene, set, lcts::VisibilityMethod::Shaft);
     EXPECT_EQ(a.F, b.F);
 }
 

@@ -11,6 +11,8 @@ target_link_libraries(lcts
   PUBLIC Eigen3::Eigen TBB::tbb embree nlohmann_json::nlohmann_json
   PRIVATE OpenMeshCore $<BUILD_INTERFACE:lcts_warnings> $<BUILD_INTERFACE:lcts_flags>)
 set_target_properties(lcts PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Consumers of the installed library need C++20 too.
+target_compile_features(lcts PUBLIC cxx_std_20)
 
 # Installation: headers under include/lcts, the static library, and a package
 # config so that find_package(lcts) and target_link_libraries(app lcts::lcts)

@@ -14,8 +14,8 @@
 namespace lcts {
 namespace {
 
-// A convex polygon in both precisions: float for the oracle, double for the
-// contour integral.
+// A convex polygon in both precisions: float for the oracle's samples, double
+// for the contour integral.
 struct Poly {
     std::vector<Vec3> f;
     std::vector<Vec3d> d;
@@ -25,8 +25,14 @@ struct Poly {
 
 Poly make_poly(std::vector<Vec3d> d, std::uint32_t prim) {
     Poly p;
+    // The oracle samples a copy shrunk by 1e-5 of its size toward the
+    // centroid, so no segment ends within rounding of a neighbour sharing an
+    // edge (which a ray test could count as a hit at t = 1).
+    Vec3d c = Vec3d::Zero();
+    for (const Vec3d& v : d) c += v;
+    c /= static_cast<double>(d.size());
     p.f.reserve(d.size());
-    for (const Vec3d& v : d) p.f.push_back(v.cast<float>());
+    for (const Vec3d& v : d) p.f.push_back((c + (1.0 - 1e-5) * (v - c)).cast<float>());
     p.area = polygon_area(d);
     p.d = std::move(d);
     p.prim = prim;
@@ -100,27 +106,49 @@ class Refiner {
         q.seed = seed;
         q.parent = parent;
         q.want_state = depth < m_params.max_depth;
-        OracleCounters c;
-        const VisibilityAnswer a = m_oracle.query(q, c);
-        const bool exact = c.links_without_rays > 0;
-        work.counters += c;
-        const double v = a.visibility;
-        if (exact) {
-            out.visible += g * v;
-            ++work.leaves;
-            return;
+        VisibilityAnswer a;
+        double v = 1.0, bound = 0.0;
+        bool partial = false;
+        for (;;) {
+            OracleCounters c;
+            a = m_oracle.query(q, c);
+            work.counters += c;
+            v = a.visibility;
+            if (c.links_without_rays > 0) {  // decided exactly
+                out.visible += g * v;
+                ++work.leaves;
+                return;
+            }
+            // Standard error of the sampled visibility, with the segments
+            // counted as the effective sample size (Σw)²/Σw² of their weights
+            // (the form-factor kernel, unbounded near a shared edge).
+            const LinkSamples samples = link_samples(q);
+            double sw = 0.0, sw2 = 0.0;
+            for (const double w : samples.weight) {
+                sw += w;
+                sw2 += w * w;
+            }
+            const double n = sw2 > 0.0 ? std::max(1.0, sw * sw / sw2) : q.samples;
+            double var = v * (1.0 - v);
+            partial = var > 0.0;
+            // An answer every segment agrees on is exact when the segments met
+            // no other primitive on their way; when they did (something lies
+            // in the shaft) it gets the error of the Laplace estimate
+            // (k + 1)/(n + 2), and more segments are cast (up to 64 times the
+            // base count) before the pair is split.
+            if (!partial && c.intersections == 0) {
+                out.visible += g * v;
+                ++work.leaves;
+                return;
+            }
+            if (!partial) {
+                const double p = (v * n + 1.0) / (n + 2.0);
+                var = p * (1.0 - p);
+            }
+            bound = g * std::sqrt(var / n);
+            if (partial || bound <= budget || q.samples >= 64 * m_params.rays) break;
+            q.samples *= 4;
         }
-        // Standard error of the sampled visibility. An answer every segment
-        // agrees on counts as exact at the top level; below a partly visible
-        // link (near a shadow boundary) it gets the error of the Laplace
-        // estimate (k + 1)/(n + 2) instead, so refinement follows the boundary.
-        const double n = m_params.rays;
-        double var = v * (1.0 - v);
-        if (var <= 0.0 && depth > 0) {
-            const double p = (v * n + 1.0) / (n + 2.0);
-            var = p * (1.0 - p);
-        }
-        const double bound = g * std::sqrt(var / n);
         if (depth >= m_params.max_depth) {
             out.visible += g * v;
             out.variance += bound * bound;
