@@ -134,7 +134,7 @@ class Refiner {
             // An answer every segment agrees on is exact when the segments met
             // no other primitive on their way; when they did (something lies
             // in the shaft) it gets the error of the Laplace estimate
-            // (k + 1)/(n + 2), and more segments are cast (up to 64 times the
+            // (k + 1)/(n + 2), and more segments are cast (up to 4 times the
             // base count) before the pair is split.
             if (!partial && c.intersections == 0) {
                 out.visible += g * v;
@@ -146,7 +146,7 @@ class Refiner {
                 var = p * (1.0 - p);
             }
             bound = g * std::sqrt(var / n);
-            if (partial || bound <= budget || q.samples >= 64 * m_params.rays) break;
+            if (partial || bound <= budget || q.samples >= 4 * m_params.rays) break;
             q.samples *= 4;
         }
         if (depth >= m_params.max_depth) {
