@@ -100,10 +100,15 @@ double segment_distance(const Edge& p, const Edge& q) {
 // ∫_{edge i} ∫_{edge j} ln r ds dt, split at the parameters of edge i closest
 // to edge j's end points and to its line when the edges come close.
 double edge_pair_integral(const Edge& ei, const Edge& ej, double tol, int depth) {
+    const double gap = segment_distance(ei, ej);
+    const double longest = std::max(ei.length, ej.length);
+    // Far apart, ln r is analytic well beyond the edge (convergence radius of
+    // order gap/length): one rule is accurate to ~(length/2gap)^16.
+    if (gap > 4.0 * longest) return gauss(ei, ej, 0.0, ei.length);
     std::array<double, 5> cuts{};
     std::size_t n = 0;
     cuts[n++] = 0.0;
-    if (segment_distance(ei, ej) < std::max(ei.length, ej.length)) {
+    if (gap < longest) {
         auto add = [&](double s) {
             if (s > 1e-12 * ei.length && s < (1.0 - 1e-12) * ei.length) cuts[n++] = s;
         };

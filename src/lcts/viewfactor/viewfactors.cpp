@@ -119,16 +119,6 @@ class Refiner {
                 ++work.leaves;
                 return;
             }
-            // Standard error of the sampled visibility, with the segments
-            // counted as the effective sample size (Σw)²/Σw² of their weights
-            // (the form-factor kernel, unbounded near a shared edge).
-            const LinkSamples samples = link_samples(q);
-            double sw = 0.0, sw2 = 0.0;
-            for (const double w : samples.weight) {
-                sw += w;
-                sw2 += w * w;
-            }
-            const double n = sw2 > 0.0 ? std::max(1.0, sw * sw / sw2) : q.samples;
             double var = v * (1.0 - v);
             partial = var > 0.0;
             // An answer every segment agrees on is exact when the segments met
@@ -141,6 +131,16 @@ class Refiner {
                 ++work.leaves;
                 return;
             }
+            // Standard error of the sampled visibility, with the segments
+            // counted as the effective sample size (Σw)²/Σw² of their weights
+            // (the form-factor kernel, unbounded near a shared edge).
+            const LinkSamples samples = link_samples(q);
+            double sw = 0.0, sw2 = 0.0;
+            for (const double w : samples.weight) {
+                sw += w;
+                sw2 += w * w;
+            }
+            const double n = sw2 > 0.0 ? std::max(1.0, sw * sw / sw2) : q.samples;
             if (!partial) {
                 const double p = (v * n + 1.0) / (n + 2.0);
                 var = p * (1.0 - p);
