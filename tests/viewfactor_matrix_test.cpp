@@ -2,10 +2,12 @@
 // obstructed pair against brute-force Monte Carlo, and enforcement.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
@@ -242,6 +244,71 @@ f 12 11 10 9
         // Reciprocity holds by construction (one estimate per pair).
         EXPECT_NEAR(m.f(0, 1) * m.area[0], m.f(1, 0) * m.area[1], 1e-12);
     }
+}
+
+// A lat-long tessellated sphere of radius r as OBJ object `name`, faces
+// facing outward (or inward), `rings` × 2·rings quads (triangles at the poles).
+void sphere_obj(std::ostringstream& s, int& base, const char* name, double r, int rings,
+                bool inward) {
+    const int segs = 2 * rings;
+    s << "o " << name << '\n';
+    for (int i = 0; i <= rings; ++i) {
+        const double th = std::numbers::pi * i / rings;
+        for (int j = 0; j < segs; ++j) {
+            const double ph = 2 * std::numbers::pi * j / segs;
+            s << "v " << r * std::sin(th) * std::cos(ph) << ' '
+              << r * std::sin(th) * std::sin(ph) << ' ' << r * std::cos(th) << '\n';
+        }
+    }
+    auto at = [&](int i, int j) { return base + i * segs + (j % segs) + 1; };
+    for (int i = 0; i < rings; ++i) {
+        for (int j = 0; j < segs; ++j) {
+            std::vector<int> f;
+            // Counter-clockwise seen from outside.
+            if (i > 0) f.push_back(at(i, j));
+            f.push_back(at(i + 1, j));
+            f.push_back(at(i + 1, j + 1));
+            if (i + 1 < rings || i == 0) f.push_back(at(i, j + 1));
+            if (i + 1 == rings && i > 0) f = {at(i, j), at(i + 1, j), at(i, j + 1)};
+            if (i == 0) f = {at(0, j), at(1, j), at(1, j + 1)};
+            if (inward) std::reverse(f.begin(), f.end());
+            s << 'f';
+            for (int k : f) s << ' ' << k;
+            s << '\n';
+        }
+    }
+    base += (rings + 1) * segs;
+}
+
+TEST(ViewFactorMatrix, SphereInsideASphere) {
+    std::ostringstream s;
+    int base = 0;
+    sphere_obj(s, base, "inner", 1.0, 6, false);
+    sphere_obj(s, base, "outer", 2.0, 6, true);
+    const lcts::Scene scene = obj(s.str());
+    const lcts::SurfaceSet set =
+        lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
+    ASSERT_EQ(set.surfaces.size(), 2u);
+    const double eps = 1e-3;
+    lcts::ViewFactorMatrix m =
+        compute(scene, set, lcts::VisibilityMethod::Shaft, eps, 12);
+    const double a1 = m.area[0], a2 = m.area[1];
+    // The convex inner sphere sees only the outer one; reciprocity gives
+    // F(outer→inner) and closure F(outer→outer). Before enforcement each
+    // lies within four estimated errors, and the estimates within eps.
+    EXPECT_EQ(m.stats.pairs_above_eps, 0u);
+    EXPECT_EQ(m.f(0, 0), 0.0);
+    for (const auto& [i, j, exact] :
+         {std::tuple{0, 1, 1.0}, {1, 0, a1 / a2}, {1, 1, 1.0 - a1 / a2}}) {
+        const double bound = m.bound[static_cast<std::size_t>(i * 2 + j)];
+        EXPECT_LE(bound, eps) << i << j;
+        EXPECT_NEAR(m.f(i, j), exact, 4 * bound + 1e-6)
+            << i << j << " estimate " << bound;
+    }
+    const lcts::ViewFactorReport r =
+        lcts::enforce_view_factors(m, lcts::Enforcement::Closure);
+    EXPECT_LT(r.max_row_sum_error_after, 1e-9);
+    EXPECT_NEAR(m.f(1, 1), 1.0 - a1 / a2, 4 * eps);
 }
 
 TEST(ViewFactorMatrix, ClosureKeepsFNonNegativeAndZerosZero) {

@@ -203,15 +203,15 @@ double polygon_exchange_area(std::span<const Vec3d> a, std::span<const Vec3d> b,
     const std::vector<Vec3d> a_front = clip_front(a, ub, cb);
     const std::vector<Vec3d> b_front = clip_front(b, ua, ca);
     if (a_front.size() < 3 || b_front.size() < 3) return 0.0;
-    // Nothing strictly in front (coplanar, or touching the plane only).
+    // Nothing in front by more than rounding (coplanar, touching the plane
+    // only, or faces of a convex solid meeting at an edge, from float input).
     auto height = [](const std::vector<Vec3d>& poly, const Vec3d& n, const Vec3d& o) {
         double h = 0.0;
         for (const Vec3d& p : poly) h = std::max(h, n.dot(p - o));
         return h;
     };
     const double size = std::max((a[0] - cb).norm(), (b[0] - ca).norm());
-    if (height(a_front, ub, cb) <= 1e-12 * size ||
-        height(b_front, ua, ca) <= 1e-12 * size)
+    if (height(a_front, ub, cb) <= 1e-6 * size || height(b_front, ua, ca) <= 1e-6 * size)
         return 0.0;
 
     // Work in coordinates centred on the pair and scaled to unit size, so ln r

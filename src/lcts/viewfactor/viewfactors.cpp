@@ -281,8 +281,9 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
                 for (const auto& [q, g] : unoccluded[p]) {
                     const std::size_t j = set.pieces[q].surface;
                     const double total = surface_g[i * n + j];
+                    // Within one surface a pair counts twice (p→q and q→p).
                     const double budget = params.eps * std::min(m.area[i], m.area[j]) *
-                                          std::sqrt(g / total);
+                                          std::sqrt(g / total) * (i == j ? 0.5 : 1.0);
                     std::uint64_t seed = (static_cast<std::uint64_t>(p) << 32) ^ q;
                     PairResult r;
                     r.q = q;
