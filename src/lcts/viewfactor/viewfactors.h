@@ -73,14 +73,18 @@ struct ViewFactorMatrix {
 ///
 /// Per pair of pieces (p, q), the exact unoccluded exchange area G_pq is
 /// multiplied by the oracle's visibility V. A pair the oracle decides without
-/// rays has error 0; one whose n segments all agree (V = 0 or 1) is taken as
-/// exact too (blockers between the sample segments can be missed, as with any
-/// sampled visibility: raise `rays`); a partly visible one has the standard
-/// error G·√(V(1−V)/n). A pair whose error exceeds its share of
-/// eps·min(A_i, A_j) (shares add in quadrature to the whole) is split in two
-/// (its larger piece, across its longest extent), the halves' exact G
-/// recomputed, and so on until the errors fit or max_depth is reached (counted
-/// in stats.pairs_above_eps). Deterministic for a given input and parameters,
+/// rays has error 0. Otherwise the error is the standard error G·√(V(1−V)/m)
+/// with m the effective sample size (Σw)²/Σw² of the segments' kernel
+/// weights; when all segments agree, the pair is exact if they met no other
+/// primitive (no intersection tests), else V(1−V) is taken from the Laplace
+/// estimate (k+1)/(m+2) and the query repeated with 4× the segments. A pair
+/// whose error exceeds its share of eps·min(A_i, A_j) (shares add in
+/// quadrature to the whole; halved within one surface) is split in two (its
+/// larger piece, across its longest extent), the halves' exact G recomputed,
+/// and so on until the errors fit or max_depth is reached (counted in
+/// stats.pairs_above_eps); accepted leaves are estimated again from fresh
+/// segments. Blockers no segment comes near can be missed, as with any
+/// sampled visibility. Deterministic for a given input and parameters,
 /// whatever the thread count.
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,
                                       const KdTree* tree, const ViewFactorParams& params);
