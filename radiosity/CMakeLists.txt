@@ -14,3 +14,10 @@ vtk_module_autoinit(TARGETS radiosity_lib MODULES ${VTK_LIBRARIES})
 
 add_executable(radiosity ${RADIOSITY_CMD_SOURCES})
 target_link_libraries(radiosity PRIVATE radiosity_lib CLI11::CLI11 lcts_warnings lcts_flags)
+
+# Optional: view-factor rows shared over Open MPI ranks under mpirun.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(radiosity PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(radiosity PRIVATE LCTS_HAVE_MPI=1)
+endif()

@@ -17,6 +17,7 @@
 #include "lcts/util/atomic_file.h"
 #include "lcts/viewfactor/exchange.h"
 #include "radiosity/cmd/commands.h"
+#include "radiosity/cmd/mpi_ranks.h"
 #include "radiosity/cmd/viewfactor_common.h"
 
 namespace radiosity::cmd {
@@ -158,6 +159,7 @@ void run_exchange(const ExchangeOptions& opt) {
                 "emissivity of '" + m.names[i] + "' is outside [0, 1]");
     }
     const lcts::ExchangeResult r = lcts::solve_exchange(m, t, e, opt.ambient);
+    if (mpi_rank() != 0) return;  // under MPI, rank 0 writes
 
     lcts::write_file_atomically(opt.output, [&](const std::filesystem::path& tmp) {
         std::ofstream f(tmp, std::ios::binary);

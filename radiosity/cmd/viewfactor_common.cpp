@@ -11,6 +11,7 @@
 #include "lcts/scene/load.h"
 #include "lcts/scene/load_util.h"
 #include "lcts/viewfactor/vs3.h"
+#include "radiosity/cmd/mpi_ranks.h"
 
 namespace radiosity::cmd {
 
@@ -98,7 +99,8 @@ ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
     params.max_depth = in.max_depth;
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
     ComputedViewFactors out;
-    out.matrix = lcts::compute_view_factors(surfaces, scene.geometry, &tree, params);
+    out.matrix =
+        lcts::compute_view_factors(surfaces, scene.geometry, &tree, params, mpi_ranks());
     const lcts::Enforcement e =
         enforce ? *enforce
                 : (enclosure ? lcts::Enforcement::Closure : lcts::Enforcement::None);

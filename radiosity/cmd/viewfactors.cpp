@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "radiosity/cmd/commands.h"
+#include "radiosity/cmd/mpi_ranks.h"
 #include "radiosity/cmd/viewfactor_common.h"
 
 namespace radiosity::cmd {
@@ -26,9 +27,13 @@ void run_viewfactors(const ViewFactorOptions& opt) {
                 "--output",
                 "unknown format of '" + out + "' (.csv, .mtx, .json, .txt, .vf)");
     const ComputedViewFactors vf = compute_view_factors_for(opt.input);
+    // Under MPI every rank holds the whole matrix; rank 0 writes it.
+    if (mpi_rank() != 0) return;
     for (const std::string& out : opt.outputs)
         lcts::write_view_factors(out, vf.matrix, vf.report, vf.info);
     if (opt.quiet) return;
+    if (const lcts::RowExchange* ranks = mpi_ranks())
+        std::printf("rows shared over %d MPI ranks\n", ranks->size());
     const lcts::ViewFactorMatrix& m = vf.matrix;
     const lcts::ViewFactorReport& r = vf.report;
     std::printf(

@@ -227,8 +227,8 @@ std::optional<Enforcement> parse_enforcement(std::string_view name) {
 }
 
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,
-                                      const KdTree* tree,
-                                      const ViewFactorParams& params) {
+                                      const KdTree* tree, const ViewFactorParams& params,
+                                      const RowExchange* ranks) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = set.surfaces.size();
     const std::size_t np = set.pieces.size();
@@ -273,10 +273,29 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
     const Refiner refiner(*oracle, params);
     std::vector<std::vector<PairResult>> results(np);
     std::vector<Work> work(np);
+    // Rows per rank: largest estimated cost first, each to the least loaded.
+    const int rank = ranks ? ranks->rank() : 0;
+    const int size = ranks ? ranks->size() : 1;
+    std::vector<int> owner(np, 0);
+    if (size > 1) {
+        std::vector<std::size_t> order(np);
+        for (std::size_t p = 0; p < np; ++p) order[p] = p;
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+            return unoccluded[a].size() > unoccluded[b].size();
+        });
+        std::vector<std::size_t> load(static_cast<std::size_t>(size), 0);
+        for (const std::size_t p : order) {
+            const auto least = static_cast<int>(
+                std::min_element(load.begin(), load.end()) - load.begin());
+            owner[p] = least;
+            load[static_cast<std::size_t>(least)] += unoccluded[p].size() + 1;
+        }
+    }
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, np, 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
             for (std::size_t p = range.begin(); p != range.end(); ++p) {
+                if (owner[p] != rank) continue;
                 const std::size_t i = set.pieces[p].surface;
                 for (const auto& [q, g] : unoccluded[p]) {
                     const std::size_t j = set.pieces[q].surface;
@@ -294,7 +313,40 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
             }
         });
 
-    // Reduce in a fixed order (independent of threads).
+    // Gather the other ranks' rows: per row p, its counters and its pairs.
+    if (size > 1) {
+        std::vector<double> mine;
+        for (std::size_t p = 0; p < np; ++p) {
+            if (owner[p] != rank) continue;
+            const Work& w = work[p];
+            mine.insert(
+                mine.end(),
+                {static_cast<double>(p), static_cast<double>(results[p].size()),
+                 static_cast<double>(w.leaves), static_cast<double>(w.counters.rays),
+                 static_cast<double>(w.counters.links),
+                 static_cast<double>(w.counters.links_without_rays)});
+            for (const PairResult& r : results[p])
+                mine.insert(mine.end(),
+                            {static_cast<double>(r.q), r.visible, r.variance});
+        }
+        const std::vector<double> all = ranks->all_gather(mine);
+        for (std::size_t k = 0; k + 6 <= all.size();) {
+            const auto p = static_cast<std::size_t>(all[k]);
+            const auto count = static_cast<std::size_t>(all[k + 1]);
+            Work& w = work[p];
+            w.leaves = static_cast<std::uint64_t>(all[k + 2]);
+            w.counters.rays = static_cast<std::uint64_t>(all[k + 3]);
+            w.counters.links = static_cast<std::uint64_t>(all[k + 4]);
+            w.counters.links_without_rays = static_cast<std::uint64_t>(all[k + 5]);
+            k += 6;
+            results[p].clear();
+            for (std::size_t c = 0; c < count; ++c, k += 3)
+                results[p].push_back(
+                    {static_cast<std::uint32_t>(all[k]), all[k + 1], all[k + 2]});
+        }
+    }
+
+    // Reduce in a fixed order (independent of threads and ranks).
     std::vector<double> exchange(n * n, 0.0), variance(n * n, 0.0);
     for (std::size_t p = 0; p < np; ++p) {
         const std::size_t i = set.pieces[p].surface;

@@ -65,6 +65,21 @@ struct ViewFactorMatrix {
     double f(std::size_t i, std::size_t j) const { return F[i * size() + j]; }
 };
 
+/// Distributed computation (e.g. over MPI ranks, implemented by the caller):
+/// every rank computes the unoccluded exchange areas, then the visibility of
+/// its share of the piece rows, balanced by estimated cost (the number of
+/// pairs with a non-zero exchange in each row, greedy largest first), and the
+/// ranks' results are gathered so every rank assembles the same matrix, in
+/// the same order as a single process: the result is bit-identical.
+class RowExchange {
+  public:
+    virtual ~RowExchange() = default;
+    virtual int rank() const = 0;  ///< this process, in [0, size())
+    virtual int size() const = 0;  ///< number of processes, >= 1
+    /// Every rank's `mine`, concatenated in rank order, on every rank.
+    virtual std::vector<double> all_gather(const std::vector<double>& mine) const = 0;
+};
+
 /// Computes the view factors between the surfaces of `set` with occlusion by
 /// every primitive of `geometry` (which must hold the pieces' primitives;
 /// pieces are ignored as their own occluders by primitive id). `tree` is the
@@ -86,8 +101,11 @@ struct ViewFactorMatrix {
 /// segments. Blockers no segment comes near can be missed, as with any
 /// sampled visibility. Deterministic for a given input and parameters,
 /// whatever the thread count.
+/// With `ranks` (not null), the work is shared as described at RowExchange
+/// and every rank returns the whole matrix.
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,
-                                      const KdTree* tree, const ViewFactorParams& params);
+                                      const KdTree* tree, const ViewFactorParams& params,
+                                      const RowExchange* ranks = nullptr);
 
 /// Row sums, reciprocity errors and what enforcement changed.
 struct ViewFactorReport {
