@@ -17,3 +17,10 @@ target_link_libraries(radiosity PRIVATE radiosity_lib CLI11::CLI11 lcts_warnings
 # The version the tools print (--version) and write into their stats.
 target_compile_definitions(radiosity_lib PUBLIC LCTS_VERSION="${PROJECT_VERSION}")
 install(TARGETS radiosity RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Optional: view-factor rows shared over Open MPI ranks under mpirun.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(radiosity PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(radiosity PRIVATE LCTS_HAVE_MPI=1)
+endif()
