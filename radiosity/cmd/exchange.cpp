@@ -14,7 +14,8 @@
 
 #include "lcts/scene/error.h"
 #include "lcts/scene/load_util.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
+#include "lcts/util/threads.h"
 #include "lcts/viewfactor/exchange.h"
 #include "radiosity/cmd/commands.h"
 #include "radiosity/cmd/mpi_ranks.h"
@@ -161,8 +162,8 @@ void run_exchange(const ExchangeOptions& opt) {
     const lcts::ExchangeResult r = lcts::solve_exchange(m, t, e, opt.ambient);
     if (mpi_rank() != 0) return;  // under MPI, rank 0 writes
 
-    lcts::write_file_atomically(opt.output, [&](const std::filesystem::path& tmp) {
-        std::ofstream f(tmp, std::ios::binary);
+    {
+        std::ostringstream f;
         char buf[512];
         if (ext == ".csv") {
             f << "surface,area_m2,temperature_K,emissivity,radiosity_W_m2,net_flux_W_m2,"
@@ -190,9 +191,8 @@ void run_exchange(const ExchangeOptions& opt) {
                 lcts::view_factor_json(m, vf.report, vf.info))["report"];
             f << j.dump(1) << '\n';
         }
-        f.flush();
-        if (!f) throw std::runtime_error("cannot write " + opt.output);
-    });
+        lcts::write_file_atomically(opt.output, f.str());
+    }
     if (opt.quiet) return;
     std::printf("%s: %zu surfaces (enforce %s)\n", opt.input.scene.c_str(), n,
                 std::string(lcts::enforcement_name(vf.report.enforce)).c_str());
@@ -224,7 +224,8 @@ void add_exchange_command(CLI::App& app) {
     sub->add_option("-o,--output", opt->output, "Result file (.csv or .json)")
         ->required();
     sub->add_flag("-q,--quiet", opt->quiet, "No summary on stdout");
-    sub->callback([opt] { run_exchange(*opt); });
+    sub->callback(
+        [opt] { lcts::with_threads(opt->input.threads, [&] { run_exchange(*opt); }); });
 }
 
 }  // namespace radiosity::cmd

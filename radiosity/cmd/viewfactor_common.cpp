@@ -1,7 +1,5 @@
 #include "radiosity/cmd/viewfactor_common.h"
 
-#include <tbb/global_control.h>
-
 #include <chrono>
 #include <filesystem>
 #include <optional>
@@ -10,6 +8,7 @@
 #include "lcts/scene/error.h"
 #include "lcts/scene/load.h"
 #include "lcts/scene/load_util.h"
+#include "lcts/util/timer.h"
 #include "lcts/viewfactor/vs3.h"
 #include "radiosity/cmd/mpi_ranks.h"
 
@@ -44,7 +43,7 @@ void add_view_factor_options(CLI::App* sub, ViewFactorInput& in) {
 }
 
 ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const lcts::Stopwatch clock;
     const std::optional<lcts::VisibilityMethod> method =
         lcts::parse_method(in.visibility);
     if (!method)
@@ -64,9 +63,6 @@ ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
             throw CLI::ValidationError("--enforce", "unknown enforcement '" + in.enforce +
                                                         "' (none, reciprocity, closure)");
     }
-    std::optional<tbb::global_control> limit;
-    if (in.threads > 0)
-        limit.emplace(tbb::global_control::max_allowed_parallelism, in.threads);
 
     // Load the scene and its surfaces.
     lcts::Scene scene;
@@ -110,8 +106,7 @@ ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
     out.info.surfaces = ext == ".vs3" ? "vs3" : in.surfaces;
     out.info.eps = eps;
     out.info.enclosure = enclosure;
-    out.info.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.info.seconds = clock.seconds();
     return out;
 }
 

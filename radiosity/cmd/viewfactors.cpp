@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lcts/util/threads.h"
 #include "radiosity/cmd/commands.h"
 #include "radiosity/cmd/mpi_ranks.h"
 #include "radiosity/cmd/viewfactor_common.h"
@@ -70,7 +71,9 @@ void add_viewfactors_command(CLI::App& app) {
                     "report), .txt or .vf (View3D text)")
         ->required();
     sub->add_flag("-q,--quiet", opt->quiet, "No summary on stdout");
-    sub->callback([opt] { run_viewfactors(*opt); });
+    sub->callback([opt] {
+        lcts::with_threads(opt->input.threads, [&] { run_viewfactors(*opt); });
+    });
 }
 
 }  // namespace radiosity::cmd

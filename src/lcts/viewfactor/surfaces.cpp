@@ -4,21 +4,10 @@
 #include <map>
 
 #include "lcts/scene/load_util.h"
-#include "lcts/visibility/embree_scene.h"
+#include "lcts/geometry/polygon.h"
 
 namespace lcts {
 namespace {
-
-bool convex(std::span<const Vec3> v, const Vec3d& normal) {
-    const std::size_t n = v.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec3d a = v[i].cast<double>(), b = v[(i + 1) % n].cast<double>();
-        const Vec3d c = v[(i + 2) % n].cast<double>();
-        const Vec3d e0 = b - a, e1 = c - b;
-        if (e0.cross(e1).dot(normal) < -1e-9 * e0.norm() * e1.norm()) return false;
-    }
-    return true;
-}
 
 void add_piece(SurfaceSet& set, std::uint32_t surface, std::uint32_t prim,
                std::vector<Vec3> verts) {
@@ -46,12 +35,12 @@ void add_primitive(SurfaceSet& set, const Geometry& g, std::uint32_t surface,
     }
     const std::span<const Vec3> v = g.polygon_vertices(prim);
     const Vec3d normal = newell_normal(v);
-    if (convex(v, normal)) {
+    if (is_convex_polygon(v, normal, 1e-9)) {
         add_piece(set, surface, prim, std::vector<Vec3>(v.begin(), v.end()));
         return;
     }
     const Polygon& poly = g.polygon(prim);
-    for (const auto& t : EmbreeScene::triangulate(v, poly.axis_u, poly.axis_v))
+    for (const auto& t : triangulate_polygon(v, poly.axis_u, poly.axis_v))
         add_piece(set, surface, prim, {v[t[0]], v[t[1]], v[t[2]]});
 }
 

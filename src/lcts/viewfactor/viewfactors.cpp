@@ -5,10 +5,10 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 
+#include "lcts/util/timer.h"
 #include "lcts/viewfactor/polygon_form_factor.h"
 
 namespace lcts {
@@ -201,10 +201,6 @@ class Refiner {
     const ViewFactorParams& m_params;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 }  // namespace
 
 std::string_view enforcement_name(Enforcement e) {
@@ -229,7 +225,7 @@ std::optional<Enforcement> parse_enforcement(std::string_view name) {
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,
                                       const KdTree* tree, const ViewFactorParams& params,
                                       const RowExchange* ranks) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     const std::size_t n = set.surfaces.size();
     const std::size_t np = set.pieces.size();
     ViewFactorMatrix m;
@@ -376,7 +372,7 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
             if (m.bound[i * n + j] > params.eps * (1.0 + 1e-9)) ++m.stats.pairs_above_eps;
         }
     }
-    m.stats.seconds = seconds_since(t0);
+    m.stats.seconds = clock.seconds();
     return m;
 }
 

@@ -3,12 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "lcts/scene/error.h"
 #include "lcts/scene/load_util.h"
-#include "lcts/util/atomic_file.h"
+#include "lcts/util/output_files.h"
 
 namespace lcts {
 namespace {
@@ -141,25 +141,22 @@ void write_view_factors(const std::filesystem::path& path, const ViewFactorMatri
                          "unknown view-factor output format '" +
                              path.extension().string() +
                              "' (expected .csv, .mtx, .json, .txt or .vf)");
-    write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-        std::ofstream f(tmp, std::ios::binary);
-        switch (*format) {
-            case ViewFactorFormat::Csv:
-                write_csv(f, m);
-                break;
-            case ViewFactorFormat::Mtx:
-                write_mtx(f, m);
-                break;
-            case ViewFactorFormat::Json:
-                f << view_factor_json(m, report, info);
-                break;
-            case ViewFactorFormat::View3d:
-                write_view3d(f, m, info);
-                break;
-        }
-        f.flush();
-        if (!f) throw std::runtime_error("cannot write " + path.string());
-    });
+    std::ostringstream f;
+    switch (*format) {
+        case ViewFactorFormat::Csv:
+            write_csv(f, m);
+            break;
+        case ViewFactorFormat::Mtx:
+            write_mtx(f, m);
+            break;
+        case ViewFactorFormat::Json:
+            f << view_factor_json(m, report, info);
+            break;
+        case ViewFactorFormat::View3d:
+            write_view3d(f, m, info);
+            break;
+    }
+    write_file_atomically(path, f.str());
 }
 
 }  // namespace lcts
