@@ -42,7 +42,7 @@ TEST(LitSpd, SceneWithoutPolygonsIsRefused) {
     EXPECT_THROW(
         scenes::write_lit_spd(spd::SpdScene::Lattice, 1,
                               std::filesystem::temp_directory_path() / "lattice.obj"),
-        std::invalid_argument);
+        InputError);
 }
 
 }  // namespace
