@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <map>
 
-#include "lcts/scene/load_util.h"
 #include "lcts/geometry/polygon.h"
+#include "lcts/scene/load_util.h"
 
 namespace lcts {
 namespace {
@@ -51,24 +51,11 @@ std::uint32_t name_at(const std::vector<std::uint32_t>& index, std::uint32_t pri
 }  // namespace
 
 std::string_view grouping_name(SurfaceGrouping grouping) {
-    switch (grouping) {
-        case SurfaceGrouping::Object:
-            return "object";
-        case SurfaceGrouping::Group:
-            return "group";
-        case SurfaceGrouping::Material:
-            return "material";
-        case SurfaceGrouping::Polygon:
-            return "polygon";
-    }
-    return "object";
+    return name_in(kSurfaceGroupingNames, grouping);
 }
 
 std::optional<SurfaceGrouping> parse_grouping(std::string_view name) {
-    for (SurfaceGrouping g : {SurfaceGrouping::Object, SurfaceGrouping::Group,
-                              SurfaceGrouping::Material, SurfaceGrouping::Polygon})
-        if (grouping_name(g) == name) return g;
-    return std::nullopt;
+    return parse_in(kSurfaceGroupingNames, name);
 }
 
 SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lcts/scene/scene.h"
+#include "lcts/util/enum_names.h"
 
 namespace lcts {
 
@@ -20,6 +21,14 @@ enum class SurfaceGrouping : std::uint8_t {
     Material,  ///< material name
     Polygon,   ///< one surface per input triangle or polygon
 };
+
+/// The names of the groupings on the command line.
+inline constexpr NameTable<SurfaceGrouping, 4> kSurfaceGroupingNames{{
+    {SurfaceGrouping::Object, "object"},
+    {SurfaceGrouping::Group, "group"},
+    {SurfaceGrouping::Material, "material"},
+    {SurfaceGrouping::Polygon, "polygon"},
+}};
 
 /// "object", "group", "material", "polygon".
 std::string_view grouping_name(SurfaceGrouping grouping);

@@ -204,22 +204,11 @@ class Refiner {
 }  // namespace
 
 std::string_view enforcement_name(Enforcement e) {
-    switch (e) {
-        case Enforcement::None:
-            return "none";
-        case Enforcement::Reciprocity:
-            return "reciprocity";
-        case Enforcement::Closure:
-            return "closure";
-    }
-    return "none";
+    return name_in(kEnforcementNames, e);
 }
 
 std::optional<Enforcement> parse_enforcement(std::string_view name) {
-    for (Enforcement e :
-         {Enforcement::None, Enforcement::Reciprocity, Enforcement::Closure})
-        if (enforcement_name(e) == name) return e;
-    return std::nullopt;
+    return parse_in(kEnforcementNames, name);
 }
 
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,

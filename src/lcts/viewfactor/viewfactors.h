@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lcts/kdtree/kdtree.h"
+#include "lcts/util/enum_names.h"
 #include "lcts/viewfactor/surfaces.h"
 #include "lcts/visibility/oracle.h"
 
@@ -22,6 +23,13 @@ enum class Enforcement : std::uint8_t {
     Reciprocity,  ///< A_i F_ij = A_j F_ji (exchange areas averaged)
     Closure,      ///< reciprocity and Σ_j F_ij = 1, F >= 0 (least squares)
 };
+
+/// The names of the enforcements on the command line and in reports.
+inline constexpr NameTable<Enforcement, 3> kEnforcementNames{{
+    {Enforcement::None, "none"},
+    {Enforcement::Reciprocity, "reciprocity"},
+    {Enforcement::Closure, "closure"},
+}};
 
 /// "none", "reciprocity", "closure".
 std::string_view enforcement_name(Enforcement e);
