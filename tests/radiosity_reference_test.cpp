@@ -28,7 +28,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -38,6 +37,7 @@
 #include <vector>
 
 #include "lcts/scene/load.h"
+#include "lcts/util/timer.h"
 #include "lcts/visibility/embree_scene.h"
 #include "lcts/visibility/oracle.h"  // splitmix64
 #include "radiosity/patches.h"
@@ -530,11 +530,6 @@ lcts::Scene cornell() {
                             "cornell-box.obj");
 }
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // Metric, per wall W (its reference elements e, areas a_e) and channel c:
 //   rms_c = sqrt(Σ_e a_e (H_e,c − R_e,c)² / Σ_e a_e) / (Σ_e a_e R_e,c / Σ_e a_e),
 // R_e the reference radiosity of e, H_e the area-weighted average of the
@@ -544,12 +539,12 @@ double seconds_since(Clock::time_point t0) {
 TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
     const lcts::Scene scene = cornell();
 
-    auto t0 = Clock::now();
+    lcts::Stopwatch clock;
     SolverParams params;
     params.receiver_variation = 2e-2;
     params.source_variation = 2e-3;
     const Solution sol = solve(scene, params);
-    const double solve_seconds = seconds_since(t0);
+    const double solve_seconds = clock.seconds();
 
     // The reference meshes the same input patches, so patch ids agree.
     const std::vector<InputPatch> patches = make_patches(scene);
@@ -558,9 +553,9 @@ TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
         for (int i = 0; i < patches[p].count; ++i)
             ASSERT_EQ(patches[p].v[std::size_t(i)], sol.patches[p].v[std::size_t(i)]);
 
-    t0 = Clock::now();
+    clock.restart();
     const Reference ref = brute_force_reference(scene, patches);
-    const double reference_seconds = seconds_since(t0);
+    const double reference_seconds = clock.seconds();
     const std::vector<RefElement>& mesh = ref.mesh;
     const std::size_t n = mesh.size();
     ASSERT_GT(n, kReferenceElements * 3 / 4);
