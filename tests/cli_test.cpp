@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.h"
 #include "test_util.h"
 
 namespace lcts {
@@ -24,25 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-    int status = -1;     ///< exit status
-    std::string output;  ///< stdout and stderr together
-};
-
-// Runs the built binary with `args` (already shell-quoted where needed).
+using test::RunResult;
 RunResult run(const std::string& args) {
-    const std::string cmd =
-        std::string("'") + LCTS_BINARY_DIR + "/bin/radiosity' " + args + " 2>&1";
-    RunResult r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf;
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0)
-        r.output.append(buf.data(), n);
-    const int raw = ::pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
+    return test::run_radiosity(args);
 }
 
 std::string quote(const fs::path& p) {

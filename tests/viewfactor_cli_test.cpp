@@ -13,30 +13,16 @@
 #include <sstream>
 #include <string>
 
+#include "cli_run.h"
 #include "viewfactor_closed_forms.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-    int status = -1;
-    std::string output;  // stdout and stderr
-};
-
+using lcts::test::RunResult;
 RunResult run(const std::string& args) {
-    const std::string cmd =
-        std::string("'") + LCTS_BINARY_DIR + "/bin/radiosity' " + args + " 2>&1";
-    RunResult r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf;
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0)
-        r.output.append(buf.data(), n);
-    const int raw = ::pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
+    return lcts::test::run_radiosity(args);
 }
 
 std::string read(const fs::path& p) {
