@@ -6,7 +6,7 @@ endif()
 
 set(LCTS_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs as a CTest test")
 
-# The readers alone (scene loaders, geometry, atomic file writing), compiled
+# The readers alone (scene loaders, geometry, output files), compiled
 # with coverage feedback: the fuzz build needs no other part of liblcts.
 file(GLOB reader_sources ${PROJECT_SOURCE_DIR}/src/lcts/scene/*.cpp)
 add_library(lcts_readers_fuzz STATIC ${reader_sources}
