@@ -10,18 +10,17 @@
 #include "lcts/scene/load_util.h"
 #include "lcts/util/timer.h"
 #include "lcts/viewfactor/vs3.h"
+#include "radiosity/cmd/enum_option.h"
 #include "radiosity/cmd/mpi_ranks.h"
 
 namespace radiosity::cmd {
 
 void add_view_factor_options(CLI::App* sub, ViewFactorInput& in) {
     sub->add_option("scene", in.scene, "Scene file (.obj, .nff, .ply, .vs3)")->required();
-    sub->add_option("--surfaces", in.surfaces,
-                    "One surface per OBJ object, group, material or polygon")
-        ->capture_default_str();
-    sub->add_option("--visibility", in.visibility,
-                    "Visibility oracle: kd, embree, rope, shaft or hlcts")
-        ->capture_default_str();
+    add_enum_option(sub, "--surfaces", in.surfaces, lcts::kSurfaceGroupingNames,
+                    "One surface per OBJ object, group, material or polygon");
+    add_enum_option(sub, "--visibility", in.visibility, lcts::kVisibilityMethodNames,
+                    "Visibility oracle");
     sub->add_option("--eps", in.eps,
                     "Target error of each F_ij from visibility (absolute; default 1e-4, "
                     "or the .vs3 file's eps)")
@@ -33,8 +32,8 @@ void add_view_factor_options(CLI::App* sub, ViewFactorInput& in) {
                     "Binary subdivisions of one pair of input polygons")
         ->check(CLI::Range(0, 40))
         ->capture_default_str();
-    sub->add_option("--enforce", in.enforce,
-                    "none, reciprocity or closure (default: closure for an enclosure, "
+    add_enum_option(sub, "--enforce", in.enforce, lcts::kEnforcementNames,
+                    "Adjustment of the matrix (default: closure for an enclosure, "
                     "else none)");
     sub->add_flag("--enclosure", in.enclosure,
                   "The surfaces form an enclosure (rows should sum to 1)");
@@ -44,26 +43,6 @@ void add_view_factor_options(CLI::App* sub, ViewFactorInput& in) {
 
 ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
     const lcts::Stopwatch clock;
-    const std::optional<lcts::VisibilityMethod> method =
-        lcts::parse_method(in.visibility);
-    if (!method)
-        throw CLI::ValidationError(
-            "--visibility",
-            "unknown method '" + in.visibility + "' (kd, embree, rope, shaft, hlcts)");
-    const std::optional<lcts::SurfaceGrouping> grouping =
-        lcts::parse_grouping(in.surfaces);
-    if (!grouping)
-        throw CLI::ValidationError(
-            "--surfaces",
-            "unknown grouping '" + in.surfaces + "' (object, group, material, polygon)");
-    std::optional<lcts::Enforcement> enforce;
-    if (!in.enforce.empty()) {
-        enforce = lcts::parse_enforcement(in.enforce);
-        if (!enforce)
-            throw CLI::ValidationError("--enforce", "unknown enforcement '" + in.enforce +
-                                                        "' (none, reciprocity, closure)");
-    }
-
     // Load the scene and its surfaces.
     lcts::Scene scene;
     lcts::SurfaceSet surfaces;
@@ -72,7 +51,7 @@ ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
     const std::string ext =
         lcts::detail::to_lower(std::filesystem::path(in.scene).extension().string());
     if (ext == ".vs3") {
-        if (in.surfaces != "object")
+        if (in.surfaces != lcts::SurfaceGrouping::Object)
             throw CLI::ValidationError("--surfaces",
                                        "a .vs3 file names its own surfaces");
         lcts::Vs3File file = lcts::load_vs3_file(in.scene);
@@ -82,14 +61,14 @@ ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
         eps = file.control.eps;
     } else {
         scene = lcts::load_scene(in.scene);
-        surfaces = lcts::make_surfaces(scene, *grouping);
+        surfaces = lcts::make_surfaces(scene, in.surfaces);
     }
     if (in.eps > 0.0) eps = in.eps;
     if (surfaces.surfaces.empty())
         throw lcts::InputError(in.scene, 0, "no surfaces (only spheres and cones?)");
 
     lcts::ViewFactorParams params;
-    params.visibility = *method;
+    params.visibility = in.visibility;
     params.eps = eps;
     params.rays = in.rays;
     params.max_depth = in.max_depth;
@@ -98,12 +77,13 @@ ComputedViewFactors compute_view_factors_for(const ViewFactorInput& in) {
     out.matrix =
         lcts::compute_view_factors(surfaces, scene.geometry, &tree, params, mpi_ranks());
     const lcts::Enforcement e =
-        enforce ? *enforce
-                : (enclosure ? lcts::Enforcement::Closure : lcts::Enforcement::None);
+        in.enforce ? *in.enforce
+                   : (enclosure ? lcts::Enforcement::Closure : lcts::Enforcement::None);
     out.report = lcts::enforce_view_factors(out.matrix, e);
     out.info.scene = in.scene;
-    out.info.visibility = std::string(lcts::method_name(*method));
-    out.info.surfaces = ext == ".vs3" ? "vs3" : in.surfaces;
+    out.info.visibility = std::string(lcts::method_name(in.visibility));
+    out.info.surfaces =
+        ext == ".vs3" ? "vs3" : std::string(lcts::grouping_name(in.surfaces));
     out.info.eps = eps;
     out.info.enclosure = enclosure;
     out.info.seconds = clock.seconds();

@@ -4,8 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 
+#include "lcts/viewfactor/surfaces.h"
 #include "lcts/viewfactor/viewfactors.h"
 #include "lcts/viewfactor/write.h"
 
@@ -13,9 +15,9 @@ namespace radiosity::cmd {
 
 struct ViewFactorInput {
     std::string scene;
-    std::string surfaces = "object";
-    std::string visibility = "shaft";
-    std::string enforce;  // empty: closure for an enclosure, else none
+    lcts::SurfaceGrouping surfaces = lcts::SurfaceGrouping::Object;
+    lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Shaft;
+    std::optional<lcts::Enforcement> enforce;  // none given: closure for an enclosure, else none
     double eps = 0.0;     // 0: the .vs3 file's, else the library default
     int rays = lcts::ViewFactorParams{}.rays;
     int max_depth = lcts::ViewFactorParams{}.max_depth;
