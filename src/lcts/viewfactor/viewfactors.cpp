@@ -173,25 +173,14 @@ class Refiner {
         // Split the larger polygon; the halves' errors add in quadrature.
         const double child_budget = budget * std::sqrt(0.5);
         std::uint64_t st = seed;
-        if (r.area >= s.area) {
-            const auto [a0, a1] = split(r);
-            const double g0 = polygon_exchange_area(a0.d, s.d);
-            const double g1 = polygon_exchange_area(a1.d, s.d);
-            if (g0 > 0.0)
-                refine(a0, s, g0, child_budget, depth + 1, a.state.get(), splitmix64(st),
-                       out, work);
-            if (g1 > 0.0)
-                refine(a1, s, g1, child_budget, depth + 1, a.state.get(), splitmix64(st),
-                       out, work);
-        } else {
-            const auto [b0, b1] = split(s);
-            const double g0 = polygon_exchange_area(r.d, b0.d);
-            const double g1 = polygon_exchange_area(r.d, b1.d);
-            if (g0 > 0.0)
-                refine(r, b0, g0, child_budget, depth + 1, a.state.get(), splitmix64(st),
-                       out, work);
-            if (g1 > 0.0)
-                refine(r, b1, g1, child_budget, depth + 1, a.state.get(), splitmix64(st),
+        const bool split_receiver = r.area >= s.area;
+        const auto [half0, half1] = split(split_receiver ? r : s);
+        for (const Poly* half : {&half0, &half1}) {
+            const Poly& hr = split_receiver ? *half : r;
+            const Poly& hs = split_receiver ? s : *half;
+            const double gh = polygon_exchange_area(hr.d, hs.d);
+            if (gh > 0.0)
+                refine(hr, hs, gh, child_budget, depth + 1, a.state.get(), splitmix64(st),
                        out, work);
         }
     }
