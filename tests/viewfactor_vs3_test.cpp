@@ -5,6 +5,7 @@
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/error.h"
+#include "lcts/viewfactor/polygon_form_factor.h"
 #include "lcts/viewfactor/viewfactors.h"
 #include "lcts/viewfactor/vs3.h"
 #include "viewfactor_closed_forms.h"
@@ -93,13 +94,13 @@ TEST(Vs3, ErrorsNameFileAndLine) {
     EXPECT_EQ(error_of(head + "S 1 1 2 3 0 0 0 nan a\n"),
               "cube.vs3:7: non-finite emittance 'nan'");
     EXPECT_EQ(error_of(head + "S 1 1 2 3 0 1 0 0.9 a\n"),
-              "cube.vs3:7: subsurfaces (base != 0) are not supported");
+              "cube.vs3:7: base must be 0 or a lower-numbered surface");
     EXPECT_EQ(error_of(head + "S 1 1 2 3 0 0 1 0.9 a\n"),
               "cube.vs3:7: cmb must be 0 or a lower-numbered surface");
     EXPECT_EQ(error_of(head + "S 1 1 2 3\n"),
               "cube.vs3:7: surface needs: n v1 v2 v3 v4 base cmb emit [name]");
     EXPECT_EQ(error_of(head + "M 1 1 2 3 0 0 0 0.9 a\n"),
-              "cube.vs3:7: subsurfaces ('M') are not supported");
+              "cube.vs3:7: a mask or null surface needs a base surface");
     EXPECT_EQ(error_of(head + "X 1\n"), "cube.vs3:7: unknown View3D record 'X'");
     EXPECT_EQ(error_of(head + "S 1 1 2 1 0 0 0 0.9 a\n").substr(0, 11), "cube.vs3:7:");
     EXPECT_EQ(error_of("T t\nC encl=2\n"), "cube.vs3:2: encl must be 0 or 1");
@@ -115,6 +116,127 @@ TEST(Vs3, ErrorsNameFileAndLine) {
                        "S 1 1 2 3 4 0 0 0.9 a\n"),
               "cube.vs3:6: surface 1 is not convex");
     EXPECT_NO_THROW(parse(head + "S 1 1 2 3 0 0 0 0.9 a\nEnd of data\ngarbage here\n"));
+}
+
+// Embedded surfaces: a unit square base (S 1) and squares that break a rule.
+TEST(Vs3, EmbeddedSurfaceErrorsNameFileAndLine) {
+    const std::string head =
+        "F 3\nV 1 0 0 0\nV 2 1 0 0\nV 3 1 1 0\nV 4 0 1 0\n"
+        "V 5 0.2 0.2 0\nV 6 0.4 0.2 0\nV 7 0.4 0.4 0\nV 8 0.2 0.4 0\n"
+        "V 9 0.3 0.3 0\nV 10 0.5 0.3 0\nV 11 0.5 0.5 0\nV 12 0.3 0.5 0\n"
+        "V 13 0.9 0.9 0\nV 14 1.1 0.9 0\nV 15 1.1 1.1 0\nV 16 0.9 1.1 0\n"
+        "V 17 0.2 0.4 0.1\nV 18 0.4 0.4 0.1\n"
+        "S 1 1 2 3 4 0 0 0.9 base\n";
+    EXPECT_EQ(error_of(head + "S 2 13 14 15 16 1 0 0.9 out\n"),
+              "cube.vs3:21: a subsurface must lie inside its base");
+    EXPECT_EQ(error_of(head + "S 2 5 6 18 17 1 0 0.9 tilted\n"),
+              "cube.vs3:21: a subsurface must lie in the plane of its base");
+    EXPECT_EQ(error_of(head + "S 2 8 7 6 5 1 0 0.9 back\n"),
+              "cube.vs3:21: a subsurface must face the same way as its base");
+    EXPECT_EQ(error_of(head + "M 2 5 6 7 8 1 0 0.9 mask\n"),
+              "cube.vs3:21: a mask or null surface must face its base (opposite normals)");
+    EXPECT_EQ(error_of(head + "N 2 8 7 6 5 1 0 0.9 hole\nS 3 9 10 11 12 2 0 0.9 a\n"),
+              "cube.vs3:22: the base of a surface cannot be a mask or null surface");
+    EXPECT_EQ(error_of(head + "S 2 5 6 7 8 1 0 0.9 a\nS 3 9 10 11 12 1 0 0.9 b\n"),
+              "cube.vs3:20: the surfaces embedded in surface 1 overlap");
+    EXPECT_EQ(error_of(head + "O 2 5 6 7 8 0 0 0.9 o\nN 3 8 7 6 5 2 0 0.9 hole\n"),
+              "cube.vs3:22: a mask or null surface needs an S surface as its base");
+}
+
+// A unit cube with a window in the floor under a skylight of the same size,
+// and a mask on the north wall: with nothing in the cube every F is exact, the
+// window sees the skylight as directly opposed squares, and the mask sees only
+// its base.
+const char* kEmbedded = R"(T embedded surfaces
+C encl=1
+F 3
+V 1 0 0 0
+V 2 1 0 0
+V 3 1 1 0
+V 4 0 1 0
+V 5 0 0 1
+V 6 1 0 1
+V 7 1 1 1
+V 8 0 1 1
+V 9 0.25 0.25 0
+V 10 0.75 0.25 0
+V 11 0.75 0.75 0
+V 12 0.25 0.75 0
+V 13 0.25 0.25 1
+V 14 0.75 0.25 1
+V 15 0.75 0.75 1
+V 16 0.25 0.75 1
+V 17 0.4 1 0.4
+V 18 0.4 1 0.6
+V 19 0.6 1 0.6
+V 20 0.6 1 0.4
+S 1 1 2 3 4 0 0 0.9 floor
+S 2 9 10 11 12 1 0 0.9 window
+S 3 5 8 7 6 0 0 0.9 ceiling
+S 4 13 16 15 14 3 0 0.9 skylight
+S 5 1 5 6 2 0 0 0.9 south
+S 6 4 3 7 8 0 0 0.9 north
+M 7 17 18 19 20 6 0 0.9 mask
+S 8 1 4 8 5 0 0 0.9 west
+S 9 2 6 7 3 0 0 0.9 east
+End of data
+)";
+
+TEST(Vs3, SubsurfacesAndMasksAreCutFromTheirBase) {
+    const lcts::Vs3File f = parse(kEmbedded);
+    const lcts::SurfaceSet& set = f.surfaces;
+    ASSERT_EQ(set.surfaces.size(), 9u);
+    EXPECT_EQ(set.surfaces[1].name, "window");
+    EXPECT_NEAR(set.surfaces[0].area, 0.75, 1e-6);  // floor less the window
+    EXPECT_NEAR(set.surfaces[1].area, 0.25, 1e-6);
+    EXPECT_NEAR(set.surfaces[5].area, 1.0, 1e-6);  // north keeps the masked area
+    EXPECT_NEAR(set.surfaces[6].area, 0.04, 1e-6);
+    EXPECT_GT(set.surfaces[0].pieces.size(), 1u);
+
+    const lcts::KdTree tree(f.scene.geometry, lcts::KdBuildParams::standard());
+    lcts::ViewFactorMatrix m = lcts::compute_view_factors(set, f.scene.geometry, &tree, {});
+    EXPECT_NEAR(m.f(1, 3), lcts::test::parallel_rectangles(0.5, 0.5, 1), 1e-9);
+    EXPECT_EQ(m.f(1, 0), 0.0);
+    EXPECT_NEAR(m.f(6, 5), 1.0, 1e-12);
+    EXPECT_NEAR(m.f(5, 6), 0.04, 1e-7);  // float vertices
+    const lcts::ViewFactorReport r =
+        lcts::enforce_view_factors(m, lcts::Enforcement::Reciprocity);
+    // The mask's back faces the room and is no surface (as in View3D): what
+    // the other surfaces send to the masked area is lost from their rows.
+    const std::vector<lcts::Vec3d> masked = {
+        {0.4, 1, 0.4}, {0.6, 1, 0.4}, {0.6, 1, 0.6}, {0.4, 1, 0.6}};
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        double lost = 0.0;
+        for (const std::uint32_t p : set.surfaces[i].pieces) {
+            std::vector<lcts::Vec3d> piece;
+            for (const lcts::Vec3& v : set.pieces[p].vertices) piece.push_back(v.cast<double>());
+            lost += lcts::polygon_exchange_area(piece, masked);
+        }
+        EXPECT_NEAR(r.row_sum_before[i], 1.0 - lost / m.area[i], 1e-7)
+            << set.surfaces[i].name;
+    }
+    EXPECT_LT(r.max_reciprocity_error_before, 1e-8);
+}
+
+// A null surface cuts a hole: the base loses its area, light leaves through it.
+TEST(Vs3, NullSurfacesCutHoles) {
+    std::string text = kEmbedded;
+    const std::string mask = "M 7 17 18 19 20 6 0 0.9 mask";
+    text.replace(text.find(mask), mask.size(), "N 7 17 18 19 20 6 0 0.9 hole");
+    const lcts::Vs3File f = parse(text);
+    const lcts::SurfaceSet& set = f.surfaces;
+    ASSERT_EQ(set.surfaces.size(), 8u);
+    EXPECT_NEAR(set.surfaces[5].area, 0.96, 1e-6);
+    EXPECT_TRUE(set.contacts.empty());
+    const lcts::KdTree tree(f.scene.geometry, lcts::KdBuildParams::standard());
+    lcts::ViewFactorMatrix m = lcts::compute_view_factors(set, f.scene.geometry, &tree, {});
+    const std::vector<lcts::Vec3d> hole = {  // facing into the room
+        {0.4, 1, 0.4}, {0.6, 1, 0.4}, {0.6, 1, 0.6}, {0.4, 1, 0.6}};
+    const std::vector<lcts::Vec3d> floor = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    double floor_row = 0.0;
+    for (std::size_t j = 0; j < m.size(); ++j) floor_row += m.f(0, j) * 0.75 + m.f(1, j) * 0.25;
+    // The whole floor (floor and window rows) misses what leaves through the hole.
+    EXPECT_NEAR(floor_row, 1.0 - lcts::polygon_exchange_area(floor, hole), 1e-8);
 }
 
 }  // namespace

@@ -49,14 +49,23 @@ struct SurfacePiece {
 /// A named surface: the union of its pieces.
 struct Surface {
     std::string name;
-    double area = 0.0;                  ///< sum of its pieces' areas
+    double area = 0.0;  ///< its pieces' areas and the areas of its contacts' `a` sides
     double emissivity = 1.0;            ///< from the input where it has one (.vs3)
     std::vector<std::uint32_t> pieces;  ///< indices into SurfaceSet::pieces
+};
+
+/// An exchange that no ray carries: surface `a` covered over `exchange_area`
+/// by surface `b` facing it at no distance (a View3D mask on its base), so
+/// that A_a F_ab and A_b F_ba both gain `exchange_area`.
+struct SurfaceContact {
+    std::size_t a = 0, b = 0;
+    double exchange_area = 0.0;
 };
 
 struct SurfaceSet {
     std::vector<Surface> surfaces;
     std::vector<SurfacePiece> pieces;
+    std::vector<SurfaceContact> contacts;
 };
 
 /// The surfaces of `scene` under `grouping`, in order of first appearance of

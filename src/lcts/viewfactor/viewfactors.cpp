@@ -343,6 +343,10 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
         m.stats.queries += work[p].counters.links;
         m.stats.decided_without_rays += work[p].counters.links_without_rays;
     }
+    for (const SurfaceContact& c : set.contacts) {
+        exchange[c.a * n + c.b] += c.exchange_area;
+        exchange[c.b * n + c.a] += c.exchange_area;
+    }
     for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t j = 0; j < n; ++j) {
             m.f(i, j) = exchange[i * n + j] / m.area[i];

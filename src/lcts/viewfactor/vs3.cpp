@@ -1,14 +1,22 @@
 #include "lcts/viewfactor/vs3.h"
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
+#include "lcts/geometry/polygon.h"
+
 #include "lcts/scene/load_util.h"
+#include "lcts/viewfactor/polygon_form_factor.h"
 
 namespace lcts {
 namespace {
+
+// The View3D surface records: S radiates (a subsurface when it has a base),
+// O only obstructs, M masks part of its base, N cuts a hole in its base.
+enum class Kind { Surface, Obstruction, Mask, Null };
 
 class Vs3Parser {
   public:
@@ -31,6 +39,19 @@ class Vs3Parser {
     }
 
   private:
+    struct Entry {
+        Kind kind;
+        std::vector<Vec3d> poly;  // counter-clockwise about `normal`
+        Vec3d normal;             // unit
+        int base;                 // index of the base entry, or -1
+        int cmb;                  // surface number combined with, or 0
+        double emit;
+        std::string name;
+        int line;
+
+        bool radiating() const { return kind == Kind::Surface || kind == Kind::Mask; }
+    };
+
     [[noreturn]] void fail(const std::string& message) const {
         throw InputError(m_name, m_line, message);
     }
@@ -89,11 +110,12 @@ class Vs3Parser {
             m_vertices.emplace_back(static_cast<float>(number(w[2], "x")),
                                     static_cast<float>(number(w[3], "y")),
                                     static_cast<float>(number(w[4], "z")));
-        } else if (key == "s" || key == "o") {
+        } else if (key == "s" || key == "o" || key == "m" || key == "n") {
             if (!m_format) fail("surface before 'F 3'");
-            parse_surface(w, key == "s");
-        } else if (key == "m" || key == "n") {
-            fail("subsurfaces ('" + std::string(w[0]) + "') are not supported");
+            parse_surface(w, key == "s"   ? Kind::Surface
+                             : key == "o" ? Kind::Obstruction
+                             : key == "m" ? Kind::Mask
+                                          : Kind::Null);
         } else if (key == "end" || key == "e") {
             m_done = true;
         } else {
@@ -141,7 +163,7 @@ class Vs3Parser {
         }
     }
 
-    void parse_surface(const std::vector<std::string_view>& w, bool radiating) {
+    void parse_surface(const std::vector<std::string_view>& w, Kind kind) {
         if (w.size() < 9 || w.size() > 10)
             fail("surface needs: n v1 v2 v3 v4 base cmb emit [name]");
         const long long k = integer(w[1], "surface number");
@@ -161,15 +183,15 @@ class Vs3Parser {
         const long long base = integer(w[6], "base surface");
         const long long cmb = integer(w[7], "combine surface");
         const double emit = number(w[8], "emittance");
-        if (base != 0) fail("subsurfaces (base != 0) are not supported");
+        if (base < 0 || base >= k) fail("base must be 0 or a lower-numbered surface");
         if (cmb < 0 || cmb >= k) fail("cmb must be 0 or a lower-numbered surface");
         if (!(emit > 0.0 && emit <= 1.0)) fail("emittance must lie in (0, 1]");
         const std::string name =
             w.size() == 10 ? std::string(w[9]) : "S" + std::to_string(k);
         detail::clean_polygon(poly, nullptr, m_name, m_line,
                               "surface " + std::to_string(k));
+        const Vec3d n = newell_normal(poly);
         if (poly.size() == 4) {
-            const Vec3d n = newell_normal(poly);
             for (std::size_t i = 0; i < 4; ++i) {
                 const Vec3d a = poly[i].cast<double>(),
                             b = poly[(i + 1) % 4].cast<double>();
@@ -178,69 +200,148 @@ class Vs3Parser {
                     fail("surface " + std::to_string(k) + " is not convex");
             }
         }
-        Scene& s = m_file.scene;
-        const std::uint32_t prim =
-            poly.size() == 3 ? s.geometry.add_triangle(poly[0], poly[1], poly[2])
-                             : s.geometry.add_polygon(poly);
-        s.prim_material.push_back(0);
-        s.prim_line.push_back(static_cast<std::uint32_t>(m_line));
-        s.prim_object.push_back(static_cast<std::uint32_t>(s.object_names.size()));
-        s.object_names.push_back(name);
-        Entry e{prim, radiating, static_cast<int>(cmb), emit, name, m_line};
-        if (cmb > 0 && !m_entries[static_cast<std::size_t>(cmb - 1)].radiating)
-            fail("cmb refers to an obstruction-only surface");
-        if (cmb > 0 && !radiating) fail("an obstruction-only surface cannot combine");
-        m_entries.push_back(e);
+        Entry e{kind, {}, n.normalized(), static_cast<int>(base) - 1,
+                static_cast<int>(cmb), emit, name, m_line};
+        for (const Vec3& v : poly) e.poly.push_back(v.cast<double>());
+        const bool radiating = kind == Kind::Surface || kind == Kind::Mask;
+        if (cmb > 0 && !radiating) fail("only S and M surfaces can combine");
+        if (cmb > 0 && !m_entries[static_cast<std::size_t>(cmb - 1)].radiating())
+            fail("cmb refers to a surface that does not radiate");
+        if ((kind == Kind::Mask || kind == Kind::Null) && base == 0)
+            fail("a mask or null surface needs a base surface");
+        if (base > 0) check_embedded(e, m_entries[static_cast<std::size_t>(base - 1)]);
+        m_entries.push_back(std::move(e));
     }
 
-    void finish() {
-        SurfaceSet& set = m_file.surfaces;
-        std::vector<std::int64_t> surface_of(m_entries.size(), -1);
-        for (std::size_t k = 0; k < m_entries.size(); ++k) {
-            const Entry& e = m_entries[k];
-            if (!e.radiating) continue;
-            std::size_t target = k;
-            while (m_entries[target].cmb > 0)
-                target = static_cast<std::size_t>(m_entries[target].cmb - 1);
-            if (surface_of[target] < 0) {
-                surface_of[target] = static_cast<std::int64_t>(set.surfaces.size());
-                set.surfaces.push_back(
-                    {m_entries[target].name, 0.0, m_entries[target].emit, {}});
+    // A subsurface, mask or null surface lies inside its base, in its plane,
+    // facing the same way (S) or towards it (M, N).
+    void check_embedded(const Entry& e, const Entry& base) const {
+        if (base.kind == Kind::Mask || base.kind == Kind::Null)
+            fail("the base of a surface cannot be a mask or null surface");
+        if (e.kind != Kind::Surface && base.kind != Kind::Surface)
+            fail("a mask or null surface needs an S surface as its base");
+        const double tol = kEmbedTolerance * extent(base.poly);
+        for (const Vec3d& v : e.poly)
+            if (std::abs(base.normal.dot(v - base.poly[0])) > tol)
+                fail("a subsurface must lie in the plane of its base");
+        const double facing = e.normal.dot(base.normal);
+        if (e.kind == Kind::Surface && facing < 0.9999)
+            fail("a subsurface must face the same way as its base");
+        if (e.kind != Kind::Surface && facing > -0.9999)
+            fail("a mask or null surface must face its base (opposite normals)");
+        const std::size_t m = base.poly.size();
+        for (const Vec3d& v : e.poly) {
+            for (std::size_t i = 0; i < m; ++i) {
+                const Vec3d edge = base.poly[(i + 1) % m] - base.poly[i];
+                const Vec3d inward = base.normal.cross(edge).normalized();
+                if (inward.dot(v - base.poly[i]) < -tol)
+                    fail("a subsurface must lie inside its base");
             }
-            const auto s = static_cast<std::uint32_t>(surface_of[target]);
-            const std::span<const Vec3> v =
-                m_file.scene.geometry.type(e.prim) == PrimType::Triangle
-                    ? std::span<const Vec3>()
-                    : m_file.scene.geometry.polygon_vertices(e.prim);
-            std::vector<Vec3> verts;
-            if (v.empty()) {
-                const Triangle& t = m_file.scene.geometry.triangle(e.prim);
-                verts = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
-            } else {
-                verts.assign(v.begin(), v.end());
-            }
-            SurfacePiece piece;
-            const Vec3d n = newell_normal(verts);
-            piece.normal = n.normalized();
-            piece.area = 0.5 * n.norm();
-            piece.vertices = std::move(verts);
-            piece.prim = e.prim;
-            piece.surface = s;
-            set.surfaces[s].area += piece.area;
-            set.surfaces[s].pieces.push_back(
-                static_cast<std::uint32_t>(set.pieces.size()));
-            set.pieces.push_back(std::move(piece));
         }
     }
 
-    struct Entry {
-        std::uint32_t prim;
-        bool radiating;
-        int cmb;
-        double emit;
-        std::string name;
-        int line;
-    };
+    // Adds the surfaces to the scene and the surface set: each S and O
+    // surface's geometry is its polygon less the polygons embedded in it; an M
+    // surface is its own polygon, whose area the base keeps as a contact (F
+    // from the mask to its base is 1); an N surface removes its area from the
+    // base and is no surface itself.
+    void finish() {
+        const std::size_t count = m_entries.size();
+        std::vector<std::vector<std::size_t>> embedded(count);
+        for (std::size_t k = 0; k < count; ++k)
+            if (m_entries[k].base >= 0)
+                embedded[static_cast<std::size_t>(m_entries[k].base)].push_back(k);
+
+        SurfaceSet& set = m_file.surfaces;
+        std::vector<std::int64_t> surface_of(count, -1);
+        for (std::size_t k = 0; k < count; ++k) {
+            const Entry& e = m_entries[k];
+            if (e.kind == Kind::Null) continue;
+            m_line = e.line;
+            std::vector<std::vector<Vec3d>> pieces{e.poly};
+            double embedded_area = 0.0;
+            for (const std::size_t c : embedded[k]) {
+                // Counter-clockwise about the base's normal, as the base.
+                std::vector<Vec3d> cut = m_entries[c].poly;
+                if (m_entries[c].kind != Kind::Surface) std::reverse(cut.begin(), cut.end());
+                std::vector<std::vector<Vec3d>> rest;
+                for (const std::vector<Vec3d>& p : pieces)
+                    for (std::vector<Vec3d>& r : subtract_convex_polygon(
+                             p, cut, e.normal, kEmbedTolerance * extent(e.poly)))
+                        rest.push_back(std::move(r));
+                pieces = std::move(rest);
+                embedded_area += polygon_area(m_entries[c].poly);
+            }
+            double left = 0.0;
+            for (const std::vector<Vec3d>& p : pieces) left += polygon_area(p);
+            const double whole = polygon_area(e.poly);
+            if (std::abs(whole - embedded_area - left) > 1e-6 * whole)
+                fail("the surfaces embedded in surface " + std::to_string(k + 1) +
+                     " overlap");
+
+            std::int64_t s = -1;
+            if (e.radiating()) {
+                std::size_t target = k;
+                while (m_entries[target].cmb > 0)
+                    target = static_cast<std::size_t>(m_entries[target].cmb - 1);
+                if (surface_of[target] < 0) {
+                    surface_of[target] = static_cast<std::int64_t>(set.surfaces.size());
+                    set.surfaces.push_back(
+                        {m_entries[target].name, 0.0, m_entries[target].emit, {}});
+                }
+                s = surface_of[target];
+                surface_of[k] = s;
+            }
+            for (const std::vector<Vec3d>& p : pieces) add_piece(p, e, s);
+            if (e.kind == Kind::Mask) {
+                // The base keeps the masked area, which sees only the mask.
+                const auto base = static_cast<std::size_t>(surface_of[
+                    static_cast<std::size_t>(e.base)]);
+                const double a = polygon_area(e.poly);
+                set.surfaces[base].area += a;
+                set.contacts.push_back({base, static_cast<std::size_t>(s), a});
+            }
+        }
+    }
+
+    // One convex piece of entry `e` as a scene primitive and, for a radiating
+    // surface `s` (>= 0), a piece of that surface.
+    void add_piece(const std::vector<Vec3d>& polygon, const Entry& e, std::int64_t s) {
+        std::vector<Vec3> verts;
+        for (const Vec3d& v : polygon) verts.push_back(v.cast<float>());
+        Scene& scene = m_file.scene;
+        const std::uint32_t prim =
+            verts.size() == 3 ? scene.geometry.add_triangle(verts[0], verts[1], verts[2])
+                              : scene.geometry.add_polygon(verts);
+        scene.prim_material.push_back(0);
+        scene.prim_line.push_back(static_cast<std::uint32_t>(e.line));
+        scene.prim_object.push_back(static_cast<std::uint32_t>(scene.object_names.size()));
+        scene.object_names.push_back(e.name);
+        if (s < 0) return;
+        SurfaceSet& set = m_file.surfaces;
+        SurfacePiece piece;
+        const Vec3d n = newell_normal(verts);
+        piece.normal = n.normalized();
+        piece.area = 0.5 * n.norm();
+        piece.vertices = std::move(verts);
+        piece.prim = prim;
+        piece.surface = static_cast<std::uint32_t>(s);
+        set.surfaces[static_cast<std::size_t>(s)].area += piece.area;
+        set.surfaces[static_cast<std::size_t>(s)].pieces.push_back(
+            static_cast<std::uint32_t>(set.pieces.size()));
+        set.pieces.push_back(std::move(piece));
+    }
+
+    // The largest distance of a vertex of `poly` from its first vertex.
+    static double extent(const std::vector<Vec3d>& poly) {
+        double d = 0.0;
+        for (const Vec3d& v : poly) d = std::max(d, (v - poly[0]).norm());
+        return d;
+    }
+
+    // Embedded surfaces within this share of their base's size of its plane
+    // and edges count as on them.
+    static constexpr double kEmbedTolerance = 1e-5;
 
     const std::string& m_name;
     Vs3File m_file;

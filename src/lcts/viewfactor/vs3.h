@@ -22,21 +22,26 @@ struct Vs3Control {
 struct Vs3File {
     std::string title;
     Vs3Control control;
-    /// Every `S` and `O` surface as a triangle or quad primitive; prim_object
-    /// names the surface (object_names holds the surface names).
+    /// The convex pieces of every `S`, `O` and `M` surface (its polygon less
+    /// the polygons embedded in it) as primitives; prim_object names the
+    /// surface (object_names holds the surface names).
     Scene scene;
-    /// The radiating (`S`) surfaces in input order, `cmb` surfaces merged into
-    /// the surface they combine with, with their emittances.
+    /// The radiating (`S` and `M`) surfaces in input order, `cmb` surfaces
+    /// merged into the surface they combine with, with their emittances.
     SurfaceSet surfaces;
 };
 
 /// Reads a `.vs3` file: `T title`, `C` control, `F 3` (3-D geometry; 2-D is
 /// rejected), `V n x y z` (n = 1, 2, ... in order), surfaces
-/// `S|O n v1 v2 v3 v4 base cmb emit name` (n = 1, 2, ... in order; v4 = 0 for
-/// a triangle; vertices counter-clockwise seen from the front; quads convex
-/// and planar; base must be 0: subsurfaces and `M`/`N` surfaces are not
-/// supported; cmb = 0 or a lower-numbered `S` surface; 0 < emit <= 1; the name
-/// optional, default "S<n>"), `!` comments, `End of data` (or end of file).
+/// `S|O|M|N n v1 v2 v3 v4 base cmb emit name` (n = 1, 2, ... in order; v4 = 0
+/// for a triangle; vertices counter-clockwise seen from the front; quads
+/// convex and planar; cmb = 0 or a lower-numbered S or M surface; 0 < emit <=
+/// 1; the name optional, default "S<n>"), `!` comments, `End of data` (or end
+/// of file). base = 0 or a lower-numbered surface that the surface lies
+/// inside, in its plane: an S subsurface faces the same way and is cut out of
+/// its base (an S or O surface), an M mask or N null surface faces its S base;
+/// the base keeps a mask's area as a contact with it (SurfaceContact) and
+/// loses a null surface's. Embedded surfaces of one base must not overlap.
 /// Throws InputError(name, line, ...) for anything else.
 Vs3File load_vs3(std::istream& in, const std::string& name);
 
