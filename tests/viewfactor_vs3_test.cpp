@@ -12,14 +12,8 @@
 
 namespace {
 
-// Unit cube, surfaces counter-clockwise seen from inside; the top is made of
-// two triangles combined into one surface; an obstruction-only sliver sits
-// outside.
-const char* kCube = R"(T unit cube
-C encl=1 list=0 eps=1.0e-4 maxU=8 maxO=8 minO=0 emit=1
-F 3
-! vertices
-V 1 0 0 0
+// The corners of the unit cube.
+const std::string kCubeVertices = R"(V 1 0 0 0
 V 2 1 0 0
 V 3 1 1 0
 V 4 0 1 0
@@ -27,7 +21,16 @@ V 5 0 0 1
 V 6 1 0 1
 V 7 1 1 1
 V 8 0 1 1
-V 9 5 5 5
+)";
+
+// Unit cube, surfaces counter-clockwise seen from inside; the top is made of
+// two triangles combined into one surface; an obstruction-only sliver sits
+// outside.
+const std::string kCube = R"(T unit cube
+C encl=1 list=0 eps=1.0e-4 maxU=8 maxO=8 minO=0 emit=1
+F 3
+! vertices
+)" + kCubeVertices + R"(V 9 5 5 5
 V 10 6 5 5
 V 11 6 6 5
 ! surfaces: n v1 v2 v3 v4 base cmb emit name
@@ -147,18 +150,10 @@ TEST(Vs3, EmbeddedSurfaceErrorsNameFileAndLine) {
 // and a mask on the north wall: with nothing in the cube every F is exact, the
 // window sees the skylight as directly opposed squares, and the mask sees only
 // its base.
-const char* kEmbedded = R"(T embedded surfaces
+const std::string kEmbedded = R"(T embedded surfaces
 C encl=1
 F 3
-V 1 0 0 0
-V 2 1 0 0
-V 3 1 1 0
-V 4 0 1 0
-V 5 0 0 1
-V 6 1 0 1
-V 7 1 1 1
-V 8 0 1 1
-V 9 0.25 0.25 0
+)" + kCubeVertices + R"(V 9 0.25 0.25 0
 V 10 0.75 0.25 0
 V 11 0.75 0.75 0
 V 12 0.25 0.75 0
