@@ -1,6 +1,7 @@
 #pragma once
-// The leaf elements of a solution as a mesh: one shared vertex pool per
-// patch, with crack-free vertex radiosity.
+// The leaf elements of a solution as a mesh for display, with vertex
+// radiosity that is continuous within a patch and across the borders of
+// neighbouring patches of one flat surface.
 
 #include <array>
 #include <cstdint>
@@ -10,11 +11,17 @@
 
 namespace radiosity {
 
-/// The leaf elements as a mesh with one shared vertex pool per patch.
-/// Vertex radiosity is the area-weighted mean of the incident leaves; T-vertices
-/// (a vertex inside a neighbouring leaf's edge) take the linear interpolation of
-/// that edge's end values, coarsest edges first, so Gouraud shading has no
-/// cracks.
+/// The leaf elements as a mesh: one cell per leaf (its 3 or 4 corners), and
+/// one point per corner position of a surface, where a surface is the patches
+/// of one material whose normals agree within kSurfaceAngleDegrees (corners
+/// closer than kPointTolerance of the scene's extent are one point).
+/// Vertex radiosity is the area-weighted mean of the leaves incident at the
+/// point over all those patches. A T-vertex (a point inside an edge of a leaf
+/// of the same patch or of another patch of the surface) takes the linear
+/// interpolation of that edge's end values instead, longest edges first, so
+/// that Gouraud shading shows neither cracks nor seams at patch borders.
+/// Only these display values are made here; the leaves' radiosity is not
+/// changed.
 struct LeafMesh {
     std::vector<lcts::Vec3> points;
     std::vector<lcts::Vec3> point_radiosity;
@@ -23,6 +30,12 @@ struct LeafMesh {
     /// Cell index per element id (−1 for interior elements).
     std::vector<std::int32_t> cell_of_element;
 };
+
+/// Largest angle between the normals of two patches of one surface, degrees.
+inline constexpr double kSurfaceAngleDegrees = 1.0;
+/// Distance below which corners are one point and a point lies on an edge,
+/// relative to the diagonal of the patches' bounding box.
+inline constexpr double kPointTolerance = 1e-5;
 
 LeafMesh build_leaf_mesh(const Solution& sol);
 
