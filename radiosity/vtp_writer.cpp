@@ -2,6 +2,8 @@
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
@@ -13,13 +15,20 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <algorithm>
+#include <initializer_list>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "lcts/util/output_files.h"
 #include "lcts/visibility/oracle.h"
+#include "radiosity/exposure.h"
 #include "radiosity/file_schema.h"
+#include "radiosity/picture.h"
 
 namespace radiosity {
 namespace {
@@ -45,6 +54,46 @@ vtkNew<vtkFloatArray> float_array(const char* name, int components, vtkIdType n)
     a->SetNumberOfComponents(components);
     a->SetNumberOfTuples(n);
     return a;
+}
+
+// A 3-component float array with components named R, G, B.
+vtkNew<vtkFloatArray> colour_array(const char* name, vtkIdType n) {
+    auto a = float_array(name, 3, n);
+    for (int k = 0; k < 3; ++k) a->SetComponentName(k, schema::kComponentNames[k]);
+    return a;
+}
+
+vtkNew<vtkStringArray> string_array(const char* name,
+                                    const std::vector<std::string>& values) {
+    vtkNew<vtkStringArray> a;
+    a->SetName(name);
+    for (const std::string& v : values) a->InsertNextValue(v);
+    return a;
+}
+
+// The surface of every primitive: its OBJ object name, else its group name,
+// as an index into `names` (−1 for neither).
+struct SurfaceNames {
+    std::vector<std::string> names;
+    std::vector<int> of_primitive;
+};
+
+SurfaceNames surface_names(const lcts::Scene& scene) {
+    SurfaceNames s;
+    s.of_primitive.assign(scene.primitive_count(), -1);
+    std::map<std::string, int> index;
+    for (std::uint32_t prim = 0; prim < scene.primitive_count(); ++prim) {
+        const std::string* name = nullptr;
+        if (prim < scene.prim_object.size() && scene.prim_object[prim] != lcts::kNoName)
+            name = &scene.object_names[scene.prim_object[prim]];
+        else if (prim < scene.prim_group.size() && scene.prim_group[prim] != lcts::kNoName)
+            name = &scene.group_names[scene.prim_group[prim]];
+        if (name == nullptr) continue;
+        const auto [it, fresh] = index.try_emplace(*name, static_cast<int>(s.names.size()));
+        if (fresh) s.names.push_back(*name);
+        s.of_primitive[prim] = it->second;
+    }
+    return s;
 }
 
 vtkNew<vtkIntArray> int_array(const char* name, vtkIdType n) {
@@ -132,28 +181,48 @@ void add_link_details(vtkPolyData* data, const Solution& sol) {
 
 }  // namespace
 
-std::string solution_vtp(const Solution& sol, const LeafMesh& mesh,
-                         const std::optional<lcts::Camera>& camera) {
+std::string solution_vtp(const lcts::Scene& scene, const Solution& sol,
+                         const LeafMesh& mesh) {
+    const double exposure = solution_exposure(sol, mesh);
+    auto display = [exposure](double l) {
+        return static_cast<float>(std::clamp(l * exposure, 0.0, 1.0));
+    };
+
+    // Points and their vertex values
+    const auto np = static_cast<vtkIdType>(mesh.points.size());
     vtkNew<vtkPoints> points;
     points->SetDataTypeToFloat();
-    points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.points.size()));
-    auto prad =
-        float_array(schema::kRadiosity, 3, static_cast<vtkIdType>(mesh.points.size()));
-    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
-        const Vec3& p = mesh.points[i];
-        points->SetPoint(static_cast<vtkIdType>(i), p.x(), p.y(), p.z());
-        for (int c = 0; c < 3; ++c)
-            prad->SetComponent(static_cast<vtkIdType>(i), c, mesh.point_radiosity[i][c]);
+    points->SetNumberOfPoints(np);
+    auto prad = colour_array(schema::kRadiosity, np);
+    auto plum = float_array(schema::kLuminance, 1, np);
+    auto pdisplay = float_array(schema::kDisplayLuminance, 1, np);
+    for (vtkIdType i = 0; i < np; ++i) {
+        const Vec3& p = mesh.points[static_cast<std::size_t>(i)];
+        const Vec3& b = mesh.point_radiosity[static_cast<std::size_t>(i)];
+        points->SetPoint(i, p.x(), p.y(), p.z());
+        for (int c = 0; c < 3; ++c) prad->SetComponent(i, c, b[c]);
+        const double l = luminance(b.x(), b.y(), b.z());
+        plum->SetValue(i, static_cast<float>(l));
+        pdisplay->SetValue(i, display(l));
     }
+
+    // One cell per leaf
+    const SurfaceNames names = surface_names(scene);
     const auto n = static_cast<vtkIdType>(mesh.leaves.size());
     vtkNew<vtkCellArray> polys;
-    auto rad = float_array(schema::kRadiosity, 3, n);
-    auto emi = float_array(schema::kEmission, 3, n);
-    auto rho = float_array(schema::kReflectance, 3, n);
+    auto rad = colour_array(schema::kRadiosity, n);
+    auto emi = colour_array(schema::kEmission, n);
+    auto rho = colour_array(schema::kReflectance, n);
+    auto irr = colour_array(schema::kIrradiance, n);
+    auto lum = float_array(schema::kLuminance, 1, n);
+    auto shown = float_array(schema::kDisplayLuminance, 1, n);
+    auto area = float_array(schema::kArea, 1, n);
     auto level = int_array(schema::kLevel, n);
     auto patch = int_array(schema::kPatchId, n);
     auto prim = int_array(schema::kPrimitiveId, n);
     auto elem = int_array(schema::kElementId, n);
+    auto surface = int_array(schema::kSurfaceId, n);
+    auto material = int_array(schema::kMaterialId, n);
     for (vtkIdType c = 0; c < n; ++c) {
         const std::uint32_t id = mesh.leaves[static_cast<std::size_t>(c)];
         const Element& e = sol.elements[id];
@@ -166,33 +235,70 @@ std::string solution_vtp(const Solution& sol, const LeafMesh& mesh,
             rad->SetComponent(c, k, e.radiosity[k]);
             emi->SetComponent(c, k, p.emission[k]);
             rho->SetComponent(c, k, p.reflectance[k]);
+            irr->SetComponent(c, k, e.irradiance[k]);
         }
+        const double l = luminance(e.radiosity.x(), e.radiosity.y(), e.radiosity.z());
+        lum->SetValue(c, static_cast<float>(l));
+        shown->SetValue(c, display(l));
+        area->SetValue(c, e.area);
         level->SetValue(c, e.level);
         patch->SetValue(c, static_cast<int>(e.patch));
         prim->SetValue(c, static_cast<int>(p.prim));
         elem->SetValue(c, static_cast<int>(id));
+        surface->SetValue(c, names.of_primitive[p.prim]);
+        material->SetValue(c, static_cast<int>(p.material));
     }
     vtkNew<vtkPolyData> data;
     data->SetPoints(points);
     data->SetPolys(polys);
-    data->GetCellData()->AddArray(rad);
-    data->GetCellData()->AddArray(emi);
-    data->GetCellData()->AddArray(rho);
-    data->GetCellData()->AddArray(level);
-    data->GetCellData()->AddArray(patch);
-    data->GetCellData()->AddArray(prim);
-    data->GetCellData()->AddArray(elem);
+    vtkCellData* cd = data->GetCellData();
+    for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{
+             rad, emi, rho, irr, lum, area, level, patch, prim, elem, surface, material})
+        cd->AddArray(a);
+    cd->SetScalars(shown);
     data->GetPointData()->AddArray(prad);
-    if (camera) {
-        // Field data `camera`: from, at, up, full angle in degrees.
+    data->GetPointData()->AddArray(plum);
+    data->GetPointData()->SetScalars(pdisplay);
+
+    // Field data: version, names, units, exposure, camera
+    vtkFieldData* fd = data->GetFieldData();
+    auto version = int_array(schema::kVersionKey, 1);
+    version->SetValue(0, schema::kVersion);
+    fd->AddArray(version);
+    fd->AddArray(string_array(schema::kSurfaceNames, names.names));
+    std::vector<std::string> materials;
+    for (const lcts::Material& m : scene.materials) materials.push_back(m.name);
+    fd->AddArray(string_array(schema::kMaterialNames, materials));
+    vtkNew<vtkStringArray> units;
+    units->SetName(schema::kUnits);
+    units->SetNumberOfComponents(2);
+    const std::pair<const char*, const char*> unit_of[] = {
+        {schema::kRadiosity, schema::kUnitRadiometric},
+        {schema::kEmission, schema::kUnitRadiometric},
+        {schema::kIrradiance, schema::kUnitRadiometric},
+        {schema::kLuminance, schema::kUnitRadiometric},
+        {schema::kReflectance, schema::kUnitNone},
+        {schema::kDisplayLuminance, schema::kUnitNone},
+        {schema::kArea, schema::kUnitArea}};
+    for (const auto& [name, unit] : unit_of) {
+        units->InsertNextValue(name);
+        units->InsertNextValue(unit);
+    }
+    fd->AddArray(units);
+    vtkNew<vtkDoubleArray> exposure_value;
+    exposure_value->SetName(schema::kExposure);
+    exposure_value->InsertNextValue(exposure);
+    fd->AddArray(exposure_value);
+    if (scene.camera) {
+        const lcts::Camera& camera = *scene.camera;
         auto cam = float_array(schema::kCamera, 10, 1);
         for (int k = 0; k < 3; ++k) {
-            cam->SetComponent(0, k, camera->from[k]);
-            cam->SetComponent(0, 3 + k, camera->at[k]);
-            cam->SetComponent(0, 6 + k, camera->up[k]);
+            cam->SetComponent(0, k, camera.from[k]);
+            cam->SetComponent(0, 3 + k, camera.at[k]);
+            cam->SetComponent(0, 6 + k, camera.up[k]);
         }
-        cam->SetComponent(0, 9, camera->angle);
-        data->GetFieldData()->AddArray(cam);
+        cam->SetComponent(0, 9, camera.angle);
+        fd->AddArray(cam);
     }
     return polydata_bytes(data);
 }
@@ -262,9 +368,9 @@ std::string links_vtp(const Solution& sol) {
     return polydata_bytes(data);
 }
 
-void write_vtp(const std::filesystem::path& path, const Solution& sol,
-               const LeafMesh& mesh, const std::optional<lcts::Camera>& camera) {
-    lcts::write_file_atomically(path, solution_vtp(sol, mesh, camera));
+void write_vtp(const std::filesystem::path& path, const lcts::Scene& scene,
+               const Solution& sol, const LeafMesh& mesh) {
+    lcts::write_file_atomically(path, solution_vtp(scene, sol, mesh));
 }
 
 void write_links_vtp(const std::filesystem::path& path, const Solution& sol) {

@@ -3,7 +3,6 @@
 // radiosity/file_schema.h.
 
 #include <filesystem>
-#include <optional>
 #include <string>
 
 #include "lcts/scene/scene.h"
@@ -12,12 +11,16 @@
 
 namespace radiosity {
 
-/// The solution file: one polygon cell per leaf with cell data radiosity,
-/// emission, reflectance, level, patch, primitive and element ids, point data
-/// radiosity, and with `camera` the camera as field data (file_schema.h).
-/// Nothing run-specific (method, time, date) is written.
-std::string solution_vtp(const Solution& sol, const LeafMesh& mesh,
-                         const std::optional<lcts::Camera>& camera = std::nullopt);
+/// The solution file (schema version 2 of file_schema.h): one polygon cell per
+/// leaf of `mesh` with cell data radiosity, emission, reflectance, irradiance,
+/// luminance, display_luminance (the active scalars), area, level, patch,
+/// primitive, element, surface and material ids; point data radiosity,
+/// luminance and display_luminance (active); field data schema_version,
+/// surface_names and material_names (from `scene`'s OBJ names and materials),
+/// units, exposure, and the scene's camera when it has one. Nothing
+/// run-specific (method, time, date) is written.
+std::string solution_vtp(const lcts::Scene& scene, const Solution& sol,
+                         const LeafMesh& mesh);
 
 /// The links file: one line per link from the source element's centre to the
 /// receiver's with the cell data and field data of file_schema.h (form factor,
@@ -28,9 +31,8 @@ std::string solution_vtp(const Solution& sol, const LeafMesh& mesh,
 std::string links_vtp(const Solution& sol);
 
 /// solution_vtp written to `path` (lcts::write_file_atomically).
-void write_vtp(const std::filesystem::path& path, const Solution& sol,
-               const LeafMesh& mesh,
-               const std::optional<lcts::Camera>& camera = std::nullopt);
+void write_vtp(const std::filesystem::path& path, const lcts::Scene& scene,
+               const Solution& sol, const LeafMesh& mesh);
 
 /// links_vtp written to `path` (lcts::write_file_atomically).
 void write_links_vtp(const std::filesystem::path& path, const Solution& sol);

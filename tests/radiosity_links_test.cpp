@@ -61,7 +61,7 @@ fs::path temp_dir() {
 
 std::string vtp_bytes(const Solution& sol, const std::string& name) {
     const fs::path path = temp_dir() / name;
-    write_vtp(path, sol, build_leaf_mesh(sol));
+    write_vtp(path, cornell().scene, sol, build_leaf_mesh(sol));
     std::ifstream in(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
@@ -301,7 +301,7 @@ TEST(LinksFile, OracleArraysAreConsistent) {
         }
         // The solution names each leaf's primitive, for the viewer's highlight
         const fs::path vtp = temp_dir() / "shaft.vtp";
-        write_vtp(vtp, sol, build_leaf_mesh(sol));
+        write_vtp(vtp, c.scene, sol, build_leaf_mesh(sol));
         const auto mesh = read_vtp(vtp);
         vtkDataArray* prim = mesh->GetCellData()->GetArray("primitive_id");
         vtkDataArray* patch = mesh->GetCellData()->GetArray("patch_id");

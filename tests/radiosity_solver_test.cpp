@@ -235,7 +235,7 @@ TEST(RadiositySolver, ThreadCountDoesNotChangeTheVtp) {
         p.threads = t;
         const Solution sol = solve(scene, p);
         const auto path = dir / ("t" + std::to_string(t) + ".vtp");
-        write_vtp(path, sol, build_leaf_mesh(sol));
+        write_vtp(path, scene, sol, build_leaf_mesh(sol));
         bytes[t - 1] = read_bytes(path);
     }
     std::filesystem::remove_all(dir);

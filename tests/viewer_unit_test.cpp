@@ -421,6 +421,48 @@ TEST(ViewerInput, BadSolutionsAreOneLine) {
     }
 }
 
+// Version 1 (no version key) to the current version read alike; a newer
+// version and name-table ids outside their tables are refused in one line.
+TEST(ViewerInput, SchemaVersionsAndNameTables) {
+    lcts::view::capture_vtk_messages();
+    const fs::path d = temp_dir() / "unit-versions";
+    fs::create_directories(d);
+    auto write = [&](const std::string& name, int version, int surface_id) {
+        auto data = mesh_polydata(synthetic_cornell_box());
+        if (version > 0) {
+            vtkNew<vtkIntArray> v;
+            v->SetName(schema::kVersionKey);
+            v->InsertNextValue(version);
+            data->GetFieldData()->AddArray(v);
+        }
+        if (surface_id != -2) {
+            std::vector<int> ids(static_cast<std::size_t>(data->GetNumberOfCells()), -1);
+            ids[0] = surface_id;
+            data->GetCellData()->AddArray(named_array<vtkIntArray>(schema::kSurfaceId, 1, ids));
+            vtkNew<vtkStringArray> names;
+            names->SetName(schema::kSurfaceNames);
+            names->InsertNextValue("floor");
+            data->GetFieldData()->AddArray(names);
+        }
+        const fs::path f = d / (name + ".vtp");
+        EXPECT_TRUE(write_polydata(f, data, Format::vtp));
+        return f;
+    };
+    EXPECT_NO_THROW(lcts::view::read_solution(write("v1", 0, -2)));
+    EXPECT_NO_THROW(lcts::view::read_solution(write("v1-key", 1, -2)));
+    EXPECT_NO_THROW(lcts::view::read_solution(write("current", schema::kVersion, 0)));
+    const fs::path newer = write("newer", schema::kVersion + 1, 0);
+    expect_input_error(newer, [&] { lcts::view::read_solution(newer); });
+    try {
+        lcts::view::read_solution(newer);
+    } catch (const lcts::view::ViewerInputError& e) {
+        EXPECT_NE(std::string(e.what()).find("newer than this viewer reads"), npos)
+            << e.what();
+    }
+    const fs::path bad_id = write("bad-surface-id", schema::kVersion, 1);
+    expect_input_error(bad_id, [&] { lcts::view::read_solution(bad_id); });
+}
+
 TEST(ViewerInput, BadLinksAreOneLine) {
     lcts::view::capture_vtk_messages();
     const fs::path d = temp_dir() / "unit-links";

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <system_error>
 
+#include <vtkAbstractArray.h>
 #include <vtkAlgorithm.h>
 #include <vtkCell.h>
 #include <vtkCellArray.h>
@@ -247,6 +248,45 @@ void check_hierarchy(const std::filesystem::path& file, vtkPolyData* data) {
     }
 }
 
+/// Throws when field data `schema_version` is there but is no version this
+/// reader knows (absent: version 1; every version up to schema::kVersion
+/// only adds arrays, so all of them read alike).
+void check_version(const std::filesystem::path& file, vtkPolyData* data) {
+    vtkDataArray* a = data->GetFieldData()->GetArray(schema::kVersionKey);
+    if (a == nullptr) return;
+    const std::string name = "field-data array " + quoted(schema::kVersionKey);
+    if (a->GetNumberOfComponents() != 1 || a->GetNumberOfTuples() != 1)
+        throw ViewerInputError(file, name + " must hold one integer");
+    const double v = a->GetComponent(0, 0);
+    if (!(v >= 1 && v == std::floor(v)))
+        throw ViewerInputError(file, name + " is " + std::to_string(v) +
+                                         ", not a schema version");
+    if (v > schema::kVersion)
+        throw ViewerInputError(
+            file, "schema version " + std::to_string(static_cast<long long>(v)) +
+                      " is newer than this viewer reads (1 to " +
+                      std::to_string(schema::kVersion) + "): update radiosity-view");
+}
+
+/// Throws when cell data `ids` is there and some id is neither −1 nor an
+/// index into the field-data string array `names`.
+void check_name_table(const std::filesystem::path& file, vtkPolyData* data,
+                      const char* ids, const char* names) {
+    vtkDataArray* id = data->GetCellData()->GetArray(ids);
+    if (id == nullptr) return;
+    vtkAbstractArray* table = data->GetFieldData()->GetAbstractArray(names);
+    const vtkIdType n = table ? table->GetNumberOfValues() : 0;
+    for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c) {
+        const double v = id->GetComponent(c, 0);
+        if (v != -1 && !(v >= 0 && v < static_cast<double>(n) && v == std::floor(v)))
+            throw ViewerInputError(file, "cell " + std::to_string(c) + ": " + quoted(ids) +
+                                             " " + std::to_string(v) +
+                                             " is not an index into the " +
+                                             std::to_string(n) + " entries of " +
+                                             quoted(names));
+    }
+}
+
 }  // namespace
 
 void capture_vtk_messages() {
@@ -268,12 +308,17 @@ std::vector<std::string> take_vtk_errors() {
 
 vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
     vtkSmartPointer<vtkPolyData> data = read_any(file, false);
+    check_version(file, data);
     cell_array(file, data, schema::kRadiosity, 3, true);
     for (const char* name :
-         {schema::kLevel, schema::kPatchId, schema::kPrimitiveId, schema::kElementId})
+         {schema::kLevel, schema::kPatchId, schema::kPrimitiveId, schema::kElementId,
+          schema::kLuminance, schema::kDisplayLuminance, schema::kArea,
+          schema::kSurfaceId, schema::kMaterialId})
         cell_array(file, data, name, 1, false);
-    for (const char* name : {schema::kEmission, schema::kReflectance})
+    for (const char* name : {schema::kEmission, schema::kReflectance, schema::kIrradiance})
         cell_array(file, data, name, 3, false);
+    check_name_table(file, data, schema::kSurfaceId, schema::kSurfaceNames);
+    check_name_table(file, data, schema::kMaterialId, schema::kMaterialNames);
     if (vtkDataArray* p = data->GetPointData()->GetArray(schema::kRadiosity)) {
         if (p->GetNumberOfComponents() != 3 ||
             p->GetNumberOfTuples() != data->GetNumberOfPoints())

@@ -32,8 +32,12 @@ std::vector<std::string> take_vtk_errors();
 /// UnstructuredGrid) or `.vtk` (legacy), converted to polygons in the file's
 /// cell order. Requires at least one polygon, only surface cells, and a
 /// cell-data array `radiosity` with 3 components; point-data `radiosity`, if
-/// present, must have 3 components too. Throws ViewerInputError otherwise
-/// (missing, empty, corrupt file, unknown extension).
+/// present, must have 3 components too, and the other cell arrays of
+/// radiosity/file_schema.h, if present, their components (surface and
+/// material ids indices into their name tables, or −1). Reads schema
+/// versions 1 (no `schema_version`) to radiosity::schema::kVersion. Throws
+/// ViewerInputError otherwise (missing, empty, corrupt file, unknown
+/// extension, newer schema version).
 vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file);
 
 /// Reads a links file (same formats): line cells with cell data

@@ -12,10 +12,12 @@
 #include <vtkCamera.h>
 #include <vtkCellData.h>
 #include <vtkCoordinate.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkProperty.h>
+#include <vtkStringArray.h>
 #include <vtkTextProperty.h>
 
 #include "radiosity/file_schema.h"
@@ -241,6 +243,16 @@ long long SolutionView::element_of_cell(vtkIdType cell) const {
     return ids ? static_cast<long long>(ids->GetComponent(cell, 0)) : cell;
 }
 
+std::string SolutionView::cell_name(vtkIdType cell, const char* ids,
+                                    const char* names) const {
+    vtkDataArray* id = m_solution->GetCellData()->GetArray(ids);
+    auto* table =
+        vtkStringArray::SafeDownCast(m_solution->GetFieldData()->GetAbstractArray(names));
+    if (id == nullptr || table == nullptr) return {};
+    const auto i = static_cast<vtkIdType>(id->GetComponent(cell, 0));
+    return i >= 0 && i < table->GetNumberOfValues() ? table->GetValue(i) : std::string();
+}
+
 bool SolutionView::select_element(long long element_id) {
     const auto it = m_cell_of_element.find(element_id);
     if (it == m_cell_of_element.end()) return false;
@@ -263,6 +275,12 @@ bool SolutionView::select_element(long long element_id) {
     if (vtkDataArray* l = cd->GetArray(schema::kLevel))
         n += std::snprintf(line + n, sizeof line - n, "  level %lld",
                            static_cast<long long>(l->GetComponent(cell, 0)));
+    for (const auto& [ids, names] : {std::pair{schema::kSurfaceId, schema::kSurfaceNames},
+                                     std::pair{schema::kMaterialId, schema::kMaterialNames}}) {
+        const std::string name = cell_name(cell, ids, names);
+        if (!name.empty())
+            n += std::snprintf(line + n, sizeof line - n, "  %s", name.c_str());
+    }
     n += std::snprintf(line + n, sizeof line - n, "\nB = (%.4g, %.4g, %.4g)", b[0], b[1],
                        b[2]);
     if (vtkDataArray* e = cd->GetArray(schema::kEmission)) {

@@ -99,6 +99,9 @@ class SolutionView {
     ShaftShown show_shaft(vtkIdType link, long long source, long long receiver);
     std::vector<Point3> cell_polygon(vtkIdType cell) const;
     long long element_of_cell(vtkIdType cell) const;
+    /// The name of `cell` in the field-data string table `names` at its cell
+    /// data `ids` (schema version 2), or empty (no such arrays, id −1).
+    std::string cell_name(vtkIdType cell, const char* ids, const char* names) const;
 
     vtkSmartPointer<vtkPolyData> m_solution, m_links, m_display;
     ViewOptions m_options;
