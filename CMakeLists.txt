@@ -19,6 +19,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED COMPONENTS tbb)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(OpenEXR 3 CONFIG REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonColor
   CommonExecutionModel FiltersSources FiltersCore IOXML IOLegacy IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation

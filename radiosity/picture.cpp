@@ -2,12 +2,16 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <numbers>
 #include <utility>
 #include <vector>
 
 #include "lcts/traverse/traverse.h"
 #include "radiosity/exposure.h"
+#include "radiosity/exr_image.h"
 
 namespace radiosity {
 namespace {
@@ -50,9 +54,9 @@ Vec3 interpolate(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& va,
 
 }  // namespace
 
-lcts::Image render_solution(const lcts::Scene& scene, const Solution& sol,
-                            const LeafMesh& mesh, const lcts::KdTree& tree,
-                            int resolution) {
+lcts::Image render_radiosity(const lcts::Scene& scene, const Solution& sol,
+                             const LeafMesh& mesh, const lcts::KdTree& tree,
+                             int resolution) {
     lcts::Camera cam;
     if (scene.camera) {
         cam = *scene.camera;
@@ -126,9 +130,29 @@ lcts::Image render_solution(const lcts::Scene& scene, const Solution& sol,
             img.at(x, y) = 0.25f * sum;
         }
     });
+    return img;
+}
+
+lcts::Image render_solution(const lcts::Scene& scene, const Solution& sol,
+                            const LeafMesh& mesh, const lcts::KdTree& tree,
+                            int resolution) {
+    lcts::Image img = render_radiosity(scene, sol, mesh, tree, resolution);
     const auto scale = static_cast<float>(solution_exposure(sol, mesh));
     for (Vec3& p : img.pixels) p *= scale;
     return img;
+}
+
+std::string picture_file(const std::filesystem::path& path, const lcts::Scene& scene,
+                         const Solution& sol, const LeafMesh& mesh,
+                         const lcts::KdTree& tree, int resolution) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".exr")
+        return lcts::encode_png(render_solution(scene, sol, mesh, tree, resolution));
+    lcts::Image img = render_radiosity(scene, sol, mesh, tree, resolution);
+    for (Vec3& p : img.pixels) p *= static_cast<float>(1.0 / std::numbers::pi);
+    return encode_exr(img);
 }
 
 double solution_exposure(const Solution& sol, const LeafMesh& mesh) {

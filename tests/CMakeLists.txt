@@ -44,6 +44,9 @@ foreach(source ${LCTS_TEST_SOURCES})
     DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${timeout})
 endforeach()
 
+# The picture test reads the OpenEXR files back with OpenEXR itself.
+target_link_libraries(radiosity_picture_test PRIVATE OpenEXR::OpenEXR)
+
 # liblcts installed and used from another CMake project (not meaningful for the
 # sanitizer build, whose static library needs the sanitizer runtime). Its
 # answer is compared with the same example built in the tree.

@@ -1,7 +1,7 @@
-// `radiosity solve [SCENE] [-o OUT.vtp] [--stats OUT.json] [--image OUT.png]
+// `radiosity solve [SCENE] [-o OUT.vtp] [--stats OUT.json] [--image OUT.png|OUT.exr]
 // [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
 // [--receiver-variation R] [--source-variation S] [--min-area A] [--rays N] [--threads N]
-// [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG.
+// [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG or OpenEXR.
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "lcts/kdtree/kdtree.h"
-#include "lcts/render/image.h"
 #include "lcts/scene/error.h"
 #include "lcts/scene/load.h"
 #include "lcts/util/memory.h"
@@ -101,11 +100,11 @@ void run_solve(const SolveOptions& opt) {
     clock.restart();
     lcts::OutputFiles files;
     const LeafMesh mesh = build_leaf_mesh(sol);
-    if (outputs.vtp) files.stage(*outputs.vtp, solution_vtp(sol, mesh, scene.camera));
+    if (outputs.vtp) files.stage(*outputs.vtp, solution_vtp(scene, sol, mesh));
     if (outputs.links) files.stage(*outputs.links, links_vtp(sol));
     if (outputs.png)
-        files.stage(*outputs.png, lcts::encode_png(render_solution(scene, sol, mesh, tree,
-                                                                   opt.resolution)));
+        files.stage(*outputs.png,
+                    picture_file(*outputs.png, scene, sol, mesh, tree, opt.resolution));
     if (outputs.json) {
         const nlohmann::json stats = stats_json(scene, sol, params, clock.seconds(),
                                                 total.seconds(), command_line());
@@ -141,7 +140,9 @@ void add_solve_command(CLI::App& app) {
                     "Leaf mesh (.vtp). Without any of -o, --stats, --image and --links "
                     "the solve writes out/<scene>.vtp, .json and .png");
     sub->add_option("--stats", opt->stats, "Statistics JSON");
-    sub->add_option("--image", opt->image, "Picture (PNG)");
+    sub->add_option("--image", opt->image,
+                    "Picture: PNG (exposed, sRGB), or linear radiance in OpenEXR when "
+                    "the name ends in .exr");
     sub->add_option(
         "--links", opt->links,
         "Also write the links as .vtp lines, with the hlcts cut cells or shaft "
