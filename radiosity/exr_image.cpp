@@ -51,10 +51,11 @@ std::string encode_exr(const lcts::Image& image) {
         const char* names[3] = {"R", "G", "B"};
         for (int c = 0; c < 3; ++c) {
             header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
-            frame.insert(names[c],
-                         Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(&planes[c * n]),
-                                    sizeof(float),
-                                    sizeof(float) * static_cast<std::size_t>(image.width)));
+            frame.insert(
+                names[c],
+                Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(&planes[c * n]),
+                           sizeof(float),
+                           sizeof(float) * static_cast<std::size_t>(image.width)));
         }
         MemoryStream stream;
         {
@@ -64,7 +65,8 @@ std::string encode_exr(const lcts::Image& image) {
         }
         return stream.bytes();
     } catch (const std::exception& e) {
-        throw std::runtime_error(std::string("cannot encode an OpenEXR image: ") + e.what());
+        throw std::runtime_error(std::string("cannot encode an OpenEXR image: ") +
+                                 e.what());
     }
 }
 

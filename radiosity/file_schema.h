@@ -23,10 +23,10 @@ inline constexpr char kVersionKey[] = "schema_version";
 // ---- Solution file: cell data per leaf element ------------------------------
 // Radiosity, emission and irradiance carry the unit of the scene's emission
 // values (MTL Ke, NFF), taken as W/m^2; lengths are the scene's own unit.
-inline constexpr char kRadiosity[] = "radiosity";       ///< 3 × float32, W/m², R G B
-inline constexpr char kEmission[] = "emission";         ///< 3 × float32, W/m², R G B
-inline constexpr char kReflectance[] = "reflectance";   ///< 3 × float32, R G B
-inline constexpr char kIrradiance[] = "irradiance";     ///< 3 × float32, W/m², R G B (v2)
+inline constexpr char kRadiosity[] = "radiosity";      ///< 3 × float32, W/m², R G B
+inline constexpr char kEmission[] = "emission";        ///< 3 × float32, W/m², R G B
+inline constexpr char kReflectance[] = "reflectance";  ///< 3 × float32, R G B
+inline constexpr char kIrradiance[] = "irradiance";  ///< 3 × float32, W/m², R G B (v2)
 /// float32, W/m²: Rec. 709 luminance of the radiosity (v2).
 inline constexpr char kLuminance[] = "luminance";
 /// float32 in [0, 1]: luminance × field data `exposure`, clamped; the active

@@ -84,7 +84,9 @@ class PointGrid {
                 static_cast<long long>(std::floor(p.z() / m_cell))};
     }
     static std::uint64_t pack(long long x, long long y, long long z) {
-        const auto u = [](long long a) { return static_cast<std::uint64_t>(a) & 0x1fffffu; };
+        const auto u = [](long long a) {
+            return static_cast<std::uint64_t>(a) & 0x1fffffu;
+        };
         return (u(x) << 42) | (u(y) << 21) | u(z);
     }
     std::uint64_t key(const Vec3& p) const {
@@ -233,8 +235,8 @@ LeafMesh build_leaf_mesh(const Solution& sol) {
         const int n = sol.patches[e.patch].count;
         for (int k = 0; k < e.count; ++k) {
             const int k1 = (k + 1) % e.count;
-            if ((border_sides(e.pu[k], e.pv[k], n) & border_sides(e.pu[k1], e.pv[k1], n)) ==
-                0)
+            if ((border_sides(e.pu[k], e.pv[k], n) &
+                 border_sides(e.pu[k1], e.pv[k1], n)) == 0)
                 continue;
             edges.push_back({m.cells[c][k], m.cells[c][k1], e.patch});
             lengths.push_back((e.v[k1] - e.v[k]).norm());
@@ -242,7 +244,8 @@ LeafMesh build_leaf_mesh(const Solution& sol) {
     }
     if (!edges.empty()) {
         std::vector<double> sorted = lengths;
-        std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+        std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2,
+                         sorted.end());
         const double cell = std::max(sorted[sorted.size() / 2], 4.0 * tol);
         PointGrid grid(cell);
         for (std::uint32_t i = 0; i < m.points.size(); ++i)
@@ -250,7 +253,8 @@ LeafMesh build_leaf_mesh(const Solution& sol) {
         std::vector<std::size_t> seen(m.points.size(), 0);
         for (std::size_t k = 0; k < edges.size(); ++k) {
             const BorderEdge& be = edges[k];
-            const Vec3d a = m.points[be.a].cast<double>(), d = m.points[be.b].cast<double>() - a;
+            const Vec3d a = m.points[be.a].cast<double>(),
+                        d = m.points[be.b].cast<double>() - a;
             const double len = lengths[k];
             if (!(len > 2.0 * tol)) continue;
             const int steps = static_cast<int>(std::ceil(2.0 * len / cell));
@@ -276,10 +280,9 @@ LeafMesh build_leaf_mesh(const Solution& sol) {
     // edges only), so one pass settles them. Where two patches' subdivisions
     // do not nest the constraints chain across the border; further passes
     // (Gauss–Seidel) settle those to a relative change of 1e-6
-    std::stable_sort(constraints.begin(), constraints.end(),
-                     [](const Constraint& x, const Constraint& y) {
-                         return x.length > y.length;
-                     });
+    std::stable_sort(
+        constraints.begin(), constraints.end(),
+        [](const Constraint& x, const Constraint& y) { return x.length > y.length; });
     std::vector<Vec3>& value = m.point_radiosity;
     float scale = 0.0f;
     for (const Vec3& v : value) scale = std::max(scale, v.maxCoeff());

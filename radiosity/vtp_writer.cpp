@@ -86,10 +86,12 @@ SurfaceNames surface_names(const lcts::Scene& scene) {
         const std::string* name = nullptr;
         if (prim < scene.prim_object.size() && scene.prim_object[prim] != lcts::kNoName)
             name = &scene.object_names[scene.prim_object[prim]];
-        else if (prim < scene.prim_group.size() && scene.prim_group[prim] != lcts::kNoName)
+        else if (prim < scene.prim_group.size() &&
+                 scene.prim_group[prim] != lcts::kNoName)
             name = &scene.group_names[scene.prim_group[prim]];
         if (name == nullptr) continue;
-        const auto [it, fresh] = index.try_emplace(*name, static_cast<int>(s.names.size()));
+        const auto [it, fresh] =
+            index.try_emplace(*name, static_cast<int>(s.names.size()));
         if (fresh) s.names.push_back(*name);
         s.of_primitive[prim] = it->second;
     }

@@ -33,7 +33,8 @@ bool edge_value(const Solution& sol, const LeafMesh& mesh, std::size_t c, const 
         const int k1 = (k + 1) % e.count;
         const Vec3 a = e.v[k], d = e.v[k1] - e.v[k];
         const double t = (x - a).dot(d) / d.squaredNorm();
-        if (t < 0.0 || t > 1.0 || (a + static_cast<float>(t) * d - x).norm() > tol) continue;
+        if (t < 0.0 || t > 1.0 || (a + static_cast<float>(t) * d - x).norm() > tol)
+            continue;
         const Vec3& va = mesh.point_radiosity[mesh.cells[c][k]];
         const Vec3& vb = mesh.point_radiosity[mesh.cells[c][k1]];
         out = lum((1.0f - static_cast<float>(t)) * va + static_cast<float>(t) * vb);
@@ -50,7 +51,8 @@ struct Jumps {
         return s.empty() ? 0.0 : s[s.size() / 2];
     }
     double max() const {
-        return relative.empty() ? 0.0 : *std::max_element(relative.begin(), relative.end());
+        return relative.empty() ? 0.0
+                                : *std::max_element(relative.begin(), relative.end());
     }
 };
 
@@ -77,7 +79,8 @@ Jumps border_jumps(const Solution& sol, const LeafMesh& mesh,
                     double theirs = 0.0;
                     if (!edge_value(sol, mesh, d, x, tol, theirs)) continue;
                     const double mean = 0.5 * (mine + theirs);
-                    j.relative.push_back(mean > 0.0 ? std::abs(mine - theirs) / mean : 0.0);
+                    j.relative.push_back(mean > 0.0 ? std::abs(mine - theirs) / mean
+                                                    : 0.0);
                     break;
                 }
             }
@@ -121,8 +124,8 @@ TEST(LeafMesh, PatchesWhoseSubdivisionsDoNotNestMeetWithoutASeam) {
     p.min_area = 1e-3;
     const Solution sol = solve(sb.scene, p);
     const LeafMesh mesh = build_leaf_mesh(sol);
-    const Jumps j =
-        border_jumps(sol, mesh, [](std::uint32_t patch) { return patch < 3; }, 1e-5);
+    const Jumps j = border_jumps(
+        sol, mesh, [](std::uint32_t patch) { return patch < 3; }, 1e-5);
     std::printf("floor: %zu border samples, jump median %.5f %%, max %.5f %%\n",
                 j.relative.size(), 100 * j.median(), 100 * j.max());
     ASSERT_GT(j.relative.size(), 10u);

@@ -8,13 +8,16 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
-#include <unistd.h>
+#include <utility>
 #include <vector>
 
+#include "cli_run.h"
 #include "lcts/scene/load.h"
 #include "lcts/util/output_files.h"
 #include "radiosity/exr_image.h"
@@ -38,7 +41,8 @@ lcts::Image read_exr(const fs::path& path) {
     for (int c = 0; c < 3; ++c) {
         EXPECT_TRUE(file.header().channels().findChannel(names[c])) << names[c];
         EXPECT_EQ(file.header().channels().findChannel(names[c])->type, Imf::FLOAT);
-        char* base = reinterpret_cast<char*>(&planes[c * static_cast<std::size_t>(w) * h]);
+        char* base =
+            reinterpret_cast<char*>(&planes[c * static_cast<std::size_t>(w) * h]);
         base -= (win.min.x + static_cast<std::ptrdiff_t>(win.min.y) * w) * sizeof(float);
         frame.insert(names[c], Imf::Slice(Imf::FLOAT, base, sizeof(float),
                                           sizeof(float) * static_cast<std::size_t>(w)));
@@ -61,8 +65,8 @@ TEST(Picture, ExrHoldsTheLinearRadianceOfTheSolution) {
     const LeafMesh mesh = build_leaf_mesh(sol);
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
     constexpr int res = 48;
-    const fs::path path =
-        fs::temp_directory_path() / ("picture_test_" + std::to_string(::getpid()) + ".EXR");
+    const fs::path path = fs::temp_directory_path() /
+                          ("picture_test_" + std::to_string(::getpid()) + ".EXR");
     lcts::write_file_atomically(path, picture_file(path, scene, sol, mesh, tree, res));
     const lcts::Image exr = read_exr(path);
     fs::remove(path);
@@ -78,7 +82,8 @@ TEST(Picture, ExrHoldsTheLinearRadianceOfTheSolution) {
     for (std::size_t i = 0; i < exr.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) {
             ASSERT_EQ(exr.pixels[i][c], b.pixels[i][c] * inv_pi) << i;
-            EXPECT_NEAR(shown.pixels[i][c], exposure * std::numbers::pi * exr.pixels[i][c],
+            EXPECT_NEAR(shown.pixels[i][c],
+                        exposure * std::numbers::pi * exr.pixels[i][c],
                         1e-5 * shown.pixels[i][c] + 1e-7)
                 << i;
         }
@@ -95,6 +100,37 @@ TEST(Picture, ExrHoldsTheLinearRadianceOfTheSolution) {
     EXPECT_GT(exr_max, 1.0f);
     EXPECT_GE(exr_max, 0.999f * light_min * inv_pi);
     EXPECT_LE(exr_max, 1.00001f * brightest * inv_pi);
+}
+
+// `radiosity solve --image` picks the format by the name: OpenEXR for .exr (any
+// case), PNG otherwise, and writes only what was asked for.
+TEST(Picture, SolveImageFormatByName) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("picture_cli_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string scene = std::string(LCTS_SOURCE_DIR) + "/scenes/cornell-box.obj";
+    auto magic = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        std::string m(4, '\0');
+        in.read(m.data(), 4);
+        return m;
+    };
+    for (const auto& [name, expected] :
+         {std::pair{"a.exr", std::string("\x76\x2f\x31\x01")},
+          std::pair{"b.EXR", std::string("\x76\x2f\x31\x01")},
+          std::pair{"c.png", std::string("\x89PNG")}}) {
+        const fs::path out = dir / name;
+        const lcts::test::RunResult r = lcts::test::run_radiosity(
+            "solve '" + scene + "' --eps 1e-2 --resolution 16 --quiet --image '" +
+            out.string() + "'");
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(magic(out), expected) << name;
+    }
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 3);
+    fs::remove_all(dir);
 }
 
 TEST(Picture, EmptyImageIsRefused) {

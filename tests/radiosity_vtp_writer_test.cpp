@@ -4,12 +4,12 @@
 // solution they came from.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -42,7 +42,8 @@ struct Written {
 const Written& cornell() {
     static const Written w = [] {
         Written out;
-        out.scene = lcts::load_scene(fs::path(LCTS_SOURCE_DIR) / "scenes/cornell-box.obj");
+        out.scene =
+            lcts::load_scene(fs::path(LCTS_SOURCE_DIR) / "scenes/cornell-box.obj");
         SolverParams p;
         p.eps = 1e-3;
         out.sol = solve(out.scene, p);
@@ -70,8 +71,8 @@ TEST(SolutionFile, VersionArraysComponentsAndNames) {
     ASSERT_TRUE(version);
     EXPECT_EQ(version->GetComponent(0, 0), schema::kVersion);
 
-    for (const char* name :
-         {schema::kRadiosity, schema::kEmission, schema::kReflectance, schema::kIrradiance}) {
+    for (const char* name : {schema::kRadiosity, schema::kEmission, schema::kReflectance,
+                             schema::kIrradiance}) {
         vtkDataArray* a = cell(name);
         ASSERT_TRUE(a) << name;
         ASSERT_EQ(a->GetNumberOfComponents(), 3) << name;
@@ -87,7 +88,8 @@ TEST(SolutionFile, VersionArraysComponentsAndNames) {
         ASSERT_TRUE(cell(name)) << name;
         EXPECT_EQ(cell(name)->GetNumberOfComponents(), 1) << name;
     }
-    for (const char* name : {schema::kRadiosity, schema::kLuminance, schema::kDisplayLuminance})
+    for (const char* name :
+         {schema::kRadiosity, schema::kLuminance, schema::kDisplayLuminance})
         ASSERT_TRUE(d->GetPointData()->GetArray(name)) << name;
 
     // The first view of ParaView colours by the active scalars
@@ -132,9 +134,12 @@ TEST(SolutionFile, SurfaceAndMaterialNamesOfEveryCell) {
     const lcts::Scene& scene = cornell().scene;
     std::map<std::string, int> cells_of_surface;
     for (vtkIdType c = 0; c < d->GetNumberOfCells(); ++c) {
-        const auto prim = static_cast<std::uint32_t>(cell(schema::kPrimitiveId)->GetComponent(c, 0));
-        const auto s = static_cast<vtkIdType>(cell(schema::kSurfaceId)->GetComponent(c, 0));
-        const auto m = static_cast<vtkIdType>(cell(schema::kMaterialId)->GetComponent(c, 0));
+        const auto prim =
+            static_cast<std::uint32_t>(cell(schema::kPrimitiveId)->GetComponent(c, 0));
+        const auto s =
+            static_cast<vtkIdType>(cell(schema::kSurfaceId)->GetComponent(c, 0));
+        const auto m =
+            static_cast<vtkIdType>(cell(schema::kMaterialId)->GetComponent(c, 0));
         ASSERT_GE(s, 0);
         ASSERT_LT(s, surfaces->GetNumberOfValues());
         ASSERT_LT(m, materials->GetNumberOfValues());

@@ -386,7 +386,8 @@ inline const SolvedCornell& solved_cornell() {
         p.min_area = 1e-3;
         SolvedCornell out{radiosity::solve(scene, p), temp_dir() / "hierarchy.vtp",
                           temp_dir() / "hierarchy.links.vtp"};
-        radiosity::write_vtp(out.vtp, scene, out.sol, radiosity::build_leaf_mesh(out.sol));
+        radiosity::write_vtp(out.vtp, scene, out.sol,
+                             radiosity::build_leaf_mesh(out.sol));
         radiosity::write_links_vtp(out.links, out.sol);
         return out;
     }();

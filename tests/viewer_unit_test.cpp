@@ -438,7 +438,8 @@ TEST(ViewerInput, SchemaVersionsAndNameTables) {
         if (surface_id != -2) {
             std::vector<int> ids(static_cast<std::size_t>(data->GetNumberOfCells()), -1);
             ids[0] = surface_id;
-            data->GetCellData()->AddArray(named_array<vtkIntArray>(schema::kSurfaceId, 1, ids));
+            data->GetCellData()->AddArray(
+                named_array<vtkIntArray>(schema::kSurfaceId, 1, ids));
             vtkNew<vtkStringArray> names;
             names->SetName(schema::kSurfaceNames);
             names->InsertNextValue("floor");

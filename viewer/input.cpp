@@ -259,8 +259,8 @@ void check_version(const std::filesystem::path& file, vtkPolyData* data) {
         throw ViewerInputError(file, name + " must hold one integer");
     const double v = a->GetComponent(0, 0);
     if (!(v >= 1 && v == std::floor(v)))
-        throw ViewerInputError(file, name + " is " + std::to_string(v) +
-                                         ", not a schema version");
+        throw ViewerInputError(
+            file, name + " is " + std::to_string(v) + ", not a schema version");
     if (v > schema::kVersion)
         throw ViewerInputError(
             file, "schema version " + std::to_string(static_cast<long long>(v)) +
@@ -279,11 +279,10 @@ void check_name_table(const std::filesystem::path& file, vtkPolyData* data,
     for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c) {
         const double v = id->GetComponent(c, 0);
         if (v != -1 && !(v >= 0 && v < static_cast<double>(n) && v == std::floor(v)))
-            throw ViewerInputError(file, "cell " + std::to_string(c) + ": " + quoted(ids) +
-                                             " " + std::to_string(v) +
-                                             " is not an index into the " +
-                                             std::to_string(n) + " entries of " +
-                                             quoted(names));
+            throw ViewerInputError(
+                file, "cell " + std::to_string(c) + ": " + quoted(ids) + " " +
+                          std::to_string(v) + " is not an index into the " +
+                          std::to_string(n) + " entries of " + quoted(names));
     }
 }
 
@@ -315,7 +314,8 @@ vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file) {
           schema::kLuminance, schema::kDisplayLuminance, schema::kArea,
           schema::kSurfaceId, schema::kMaterialId})
         cell_array(file, data, name, 1, false);
-    for (const char* name : {schema::kEmission, schema::kReflectance, schema::kIrradiance})
+    for (const char* name :
+         {schema::kEmission, schema::kReflectance, schema::kIrradiance})
         cell_array(file, data, name, 3, false);
     check_name_table(file, data, schema::kSurfaceId, schema::kSurfaceNames);
     check_name_table(file, data, schema::kMaterialId, schema::kMaterialNames);

@@ -275,14 +275,15 @@ bool SolutionView::select_element(long long element_id) {
     if (vtkDataArray* l = cd->GetArray(schema::kLevel))
         n += std::snprintf(line + n, sizeof line - n, "  level %lld",
                            static_cast<long long>(l->GetComponent(cell, 0)));
-    for (const auto& [ids, names] : {std::pair{schema::kSurfaceId, schema::kSurfaceNames},
-                                     std::pair{schema::kMaterialId, schema::kMaterialNames}}) {
+    std::string info = line;
+    // Names of any length, so not through the fixed buffer
+    for (const auto& [ids, names] :
+         {std::pair{schema::kSurfaceId, schema::kSurfaceNames},
+          std::pair{schema::kMaterialId, schema::kMaterialNames}}) {
         const std::string name = cell_name(cell, ids, names);
-        if (!name.empty())
-            n += std::snprintf(line + n, sizeof line - n, "  %s", name.c_str());
+        if (!name.empty()) info += "  " + name;
     }
-    n += std::snprintf(line + n, sizeof line - n, "\nB = (%.4g, %.4g, %.4g)", b[0], b[1],
-                       b[2]);
+    n = std::snprintf(line, sizeof line, "\nB = (%.4g, %.4g, %.4g)", b[0], b[1], b[2]);
     if (vtkDataArray* e = cd->GetArray(schema::kEmission)) {
         double em[3];
         e->GetTuple(cell, em);
@@ -290,7 +291,8 @@ bool SolutionView::select_element(long long element_id) {
             n += std::snprintf(line + n, sizeof line - n, "\nE = (%.4g, %.4g, %.4g)",
                                em[0], em[1], em[2]);
     }
-    m_info = line;
+    info += line;
+    m_info = info;
     if (m_links) m_info += "\n" + m_links_summary + "\npick a link for its shaft";
     update_status();
     return true;
