@@ -20,7 +20,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED COMPONENTS tbb)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(OpenEXR 3 CONFIG REQUIRED)
+# OpenEXR through pkg-config: Debian 12's Imath CMake package names a Python
+# library that the -dev package does not ship, and CMake warns about it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenEXR REQUIRED IMPORTED_TARGET "OpenEXR >= 3")
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonColor
   CommonExecutionModel FiltersSources FiltersCore IOXML IOLegacy IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation

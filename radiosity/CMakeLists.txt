@@ -9,7 +9,7 @@ add_library(radiosity::radiosity ALIAS radiosity_lib)
 target_include_directories(radiosity_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(radiosity_lib
   PUBLIC lcts nlohmann_json::nlohmann_json ${VTK_LIBRARIES}
-  PRIVATE OpenEXR::OpenEXR lcts_warnings lcts_flags)
+  PRIVATE PkgConfig::OpenEXR lcts_warnings lcts_flags)
 vtk_module_autoinit(TARGETS radiosity_lib MODULES ${VTK_LIBRARIES})
 
 add_executable(radiosity ${RADIOSITY_CMD_SOURCES})

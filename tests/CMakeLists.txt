@@ -47,7 +47,7 @@ foreach(source ${LCTS_TEST_SOURCES})
 endforeach()
 
 # The picture test reads the OpenEXR files back with OpenEXR itself.
-target_link_libraries(radiosity_picture_test PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(radiosity_picture_test PRIVATE PkgConfig::OpenEXR)
 
 # liblcts installed and used from another CMake project (not meaningful for the
 # sanitizer build, whose static library needs the sanitizer runtime). Its
