@@ -1,5 +1,6 @@
 #include "radiosity/patches.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -24,12 +25,12 @@ void check_material(const lcts::Scene& scene, std::uint32_t prim) {
     for (int c = 0; c < 3; ++c) {
         const float r = m.reflectance[c];
         if (!(r >= 0.0f && r < 1.0f))
-            throw lcts::InputError(scene.source, line,
+            throw lcts::InputError(scene.source_of(prim), line,
                                    "material '" + m.name + "': reflectance " +
                                        rgb(m.reflectance) + " is outside [0, 1)");
         const float e = m.emission[c];
         if (!(e >= 0.0f && std::isfinite(e)))
-            throw lcts::InputError(scene.source, line,
+            throw lcts::InputError(scene.source_of(prim), line,
                                    "material '" + m.name + "': emission " +
                                        rgb(m.emission) +
                                        " must be finite and non-negative");
@@ -48,6 +49,11 @@ void add_piece(std::vector<InputPatch>& out, const InputPatch& proto,
     p.area = 0.5 * len;
     p.normal = (n / len).cast<float>();
     out.push_back(p);
+    if (!proto.two_sided) return;
+    // The back side: the same piece, vertex order and normal reversed.
+    std::reverse(p.v.begin(), p.v.begin() + p.count);
+    p.normal = -p.normal;
+    out.push_back(p);
 }
 
 }  // namespace
@@ -65,6 +71,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
         const lcts::Material& m = scene.materials[proto.material];
         proto.reflectance = m.reflectance;
         proto.emission = m.emission;
+        proto.two_sided = m.two_sided;
         if (type == lcts::PrimType::Triangle) {
             const lcts::Triangle& t = g.triangle(prim);
             add_piece(out, proto, {t.v0, t.v0 + t.e1, t.v0 + t.e2});

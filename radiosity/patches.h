@@ -22,13 +22,17 @@ struct InputPatch {
     double area = 0.0;
     lcts::Vec3 reflectance = lcts::Vec3::Constant(0.75f);  ///< per channel, [0,1)
     lcts::Vec3 emission = lcts::Vec3::Zero();              ///< radiant exitance, >= 0
+    bool two_sided = false;  ///< its material is two-sided (see make_patches)
 };
 
 /// Cuts every triangle, polygon and patch primitive of `scene` into patches:
 /// triangles and convex quads are kept; convex n-gons (n > 4) become a strip of
 /// quads (plus a triangle for odd n) paired from both ends of the vertex loop;
 /// concave polygons are ear-clipped into triangles. Spheres and cones make no
-/// patches (they only occlude). Zero-area pieces are dropped.
+/// patches (they only occlude). Zero-area pieces are dropped. A piece of a
+/// two-sided material (lcts::Material::two_sided) is followed by its back: the
+/// same piece reversed, on the same primitive, so that each side is one
+/// element that emits and receives on its own.
 /// Throws lcts::InputError (file Scene::source, line Scene::prim_line of the
 /// primitive) when a used material's reflectance is outside [0,1) or its
 /// emission is negative or not finite.

@@ -78,15 +78,20 @@ lcts::Image render_solution(const lcts::Scene& scene, const Solution& sol,
         const Vec3 x = ray.at(hit.t);
         const auto& candidates = prim_patches[hit.prim];
         if (candidates.empty()) return Vec3::Constant(0.02f);
+        // The patch the point lies deepest inside, of those facing the camera
+        // when there are any (the two sides of a two-sided surface).
         std::uint32_t best = candidates[0];
         float best_in = -lcts::kInfinity;
+        bool best_faces = false;
         for (std::uint32_t p : candidates) {
             const InputPatch& ip = sol.patches[p];
             const float in = inside_measure(std::span<const Vec3>(ip.v.data(), ip.count),
                                             ip.normal, x);
-            if (in > best_in) {
+            const bool faces = ip.normal.dot(ray.dir) < 0.0f;
+            if ((faces && !best_faces) || (faces == best_faces && in > best_in)) {
                 best_in = in;
                 best = p;
+                best_faces = faces;
             }
         }
         const Vec3& n = sol.patches[best].normal;

@@ -52,6 +52,11 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
                        {"state_bytes", st.visibility.state_bytes}};
     j["energy"] = {
         {"emitted", st.emitted}, {"absorbed", st.absorbed}, {"escaped", st.escaped}};
+    const lcts::LoadRepairs& r = scene.repairs;
+    j["repairs"] = {{"merged_vertices", r.merged_vertices},
+                    {"degenerate_faces", r.degenerate_faces},
+                    {"nonplanar_faces", r.nonplanar_faces},
+                    {"duplicate_faces", r.duplicate_faces}};
     j["peak_memory_mb"] = peak_memory_mb();
     j["threads"] = st.threads;
     j["max_memory_mb"] = static_cast<double>(params.max_memory) / 1048576.0;

@@ -1,5 +1,7 @@
-// `radiosity info SCENE [--json] [--kd-preset paper|default]`: primitive counts
-// by type, bounds, materials and kd-tree statistics.
+// `radiosity info SCENE... [--strict] [--light NAME=R,G,B] [--json]
+// [--kd-preset paper|default]`: primitive counts by type, bounds, materials,
+// lights, which way each material's faces face the lights, and kd-tree
+// statistics.
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -9,15 +11,16 @@
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/render/stats.h"
-#include "lcts/scene/load.h"
+#include "lcts/scene/orientation.h"
 #include "radiosity/cmd/commands.h"
 #include "radiosity/cmd/enum_option.h"
+#include "radiosity/cmd/scene_input.h"
 
 namespace radiosity::cmd {
 namespace {
 
 struct InfoOptions {
-    std::string scene;
+    SceneInput input;
     bool json = false;
     lcts::KdPreset preset = lcts::KdPreset::Default;
 };
@@ -55,6 +58,35 @@ Counts count_primitives(const lcts::Geometry& g) {
     return c;
 }
 
+// Faces of one material by how their front faces the lights (lcts::Facing).
+struct MaterialFacing {
+    std::uint64_t faces = 0, towards = 0, away = 0, neither = 0, lights = 0;
+};
+
+std::vector<MaterialFacing> facing_by_material(const lcts::Scene& scene) {
+    std::vector<MaterialFacing> out(scene.materials.size());
+    const std::vector<lcts::Facing> facing = lcts::facing_lights(scene);
+    for (std::uint32_t p = 0; p < scene.primitive_count(); ++p) {
+        MaterialFacing& m = out[scene.prim_material[p]];
+        ++m.faces;
+        switch (facing[p]) {
+            case lcts::Facing::Towards:
+                ++m.towards;
+                break;
+            case lcts::Facing::Away:
+                ++m.away;
+                break;
+            case lcts::Facing::Neither:
+                ++m.neither;
+                break;
+            case lcts::Facing::Light:
+                ++m.lights;
+                break;
+        }
+    }
+    return out;
+}
+
 unsigned long long ull(std::uint64_t v) {
     return static_cast<unsigned long long>(v);
 }
@@ -64,15 +96,24 @@ nlohmann::json vec_json(const lcts::Vec3& v) {
 }
 
 void run_info(const InfoOptions& opt) {
-    const lcts::Scene scene = lcts::load_scene(opt.scene);
+    const lcts::Scene scene = load_input(opt.input);
     const Counts c = count_primitives(scene.geometry);
+    const std::vector<MaterialFacing> facing = facing_by_material(scene);
+    std::uint64_t emitting_faces = 0, emitting_materials = 0;
+    for (const MaterialFacing& m : facing) {
+        emitting_faces += m.lights;
+        emitting_materials += m.lights > 0 ? 1 : 0;
+    }
+    // Lights: the emitting faces (a material with emission, e.g. MTL Ke) and
+    // the point lights (NFF `l`, which the radiosity solver does not use).
+    const std::uint64_t lights = emitting_faces + scene.lights.size();
     const lcts::Aabb box = scene.geometry.bounds();
     const lcts::KdTree tree(scene.geometry, lcts::params_for(opt.preset));
     const lcts::KdStats& kd = tree.stats();
 
     if (opt.json) {
         nlohmann::json j;
-        j["scene"] = opt.scene;
+        j["scene"] = scene.source;
         j["primitives"] = {{"sphere", c.sphere}, {"polygon", c.polygon},
                            {"patch", c.patch},   {"cylinder", c.cylinder},
                            {"cone", c.cone},     {"triangle", c.triangle}};
@@ -81,7 +122,19 @@ void run_info(const InfoOptions& opt) {
                                   : nlohmann::json{{"lo", vec_json(box.lo)},
                                                    {"hi", vec_json(box.hi)}};
         j["materials"] = scene.materials.size();
-        j["lights"] = scene.lights.size();
+        j["lights"] = lights;
+        j["emitting_faces"] = emitting_faces;
+        j["emitting_materials"] = emitting_materials;
+        j["point_lights"] = scene.lights.size();
+        nlohmann::json per_material = nlohmann::json::array();
+        for (std::size_t m = 0; m < facing.size(); ++m)
+            per_material.push_back({{"material", scene.materials[m].name},
+                                    {"faces", facing[m].faces},
+                                    {"towards", facing[m].towards},
+                                    {"away", facing[m].away},
+                                    {"neither", facing[m].neither},
+                                    {"emitting", facing[m].lights}});
+        j["facing"] = std::move(per_material);
         j["camera"] = scene.camera.has_value();
         j["kd"] = {{"preset", lcts::kd_preset_name(opt.preset)},
                    {"nodes", kd.nodes},
@@ -98,7 +151,7 @@ void run_info(const InfoOptions& opt) {
         return;
     }
 
-    std::printf("scene        %s\n", opt.scene.c_str());
+    std::printf("scene        %s\n", scene.source.c_str());
     std::printf(
         "primitives   %u total: %llu sphere, %llu polygon, %llu patch, %llu cylinder, "
         "%llu cone, %llu triangle\n",
@@ -110,8 +163,21 @@ void run_info(const InfoOptions& opt) {
         std::printf("bounds       (%g, %g, %g) .. (%g, %g, %g)\n", box.lo.x(), box.lo.y(),
                     box.lo.z(), box.hi.x(), box.hi.y(), box.hi.z());
     }
-    std::printf("materials    %zu, lights %zu, camera %s\n", scene.materials.size(),
-                scene.lights.size(), scene.camera ? "yes" : "no");
+    std::printf(
+        "materials    %zu, lights %llu (%llu emitting faces of %llu materials, %zu point "
+        "lights), camera %s\n",
+        scene.materials.size(), ull(lights), ull(emitting_faces), ull(emitting_materials),
+        scene.lights.size(), scene.camera ? "yes" : "no");
+    std::printf("facing       faces whose front (counter-clockwise side) faces towards / "
+                "away from the lights, per material:\n");
+    for (std::size_t m = 0; m < facing.size(); ++m) {
+        const MaterialFacing& f = facing[m];
+        if (f.faces == 0) continue;
+        std::printf("             %-20s %llu faces: %llu towards, %llu away, %llu "
+                    "neither, %llu emitting\n",
+                    scene.materials[m].name.c_str(), ull(f.faces), ull(f.towards),
+                    ull(f.away), ull(f.neither), ull(f.lights));
+    }
     std::printf(
         "kd-tree      preset %s: %u nodes, %u leaves (%u empty), max depth %d, mean "
         "leaf depth %.2f\n",
@@ -130,7 +196,7 @@ void add_info_command(CLI::App& app) {
     auto opt = std::make_shared<InfoOptions>();
     CLI::App* sub =
         app.add_subcommand("info", "Print scene and kd-tree statistics of a scene file");
-    sub->add_option("scene", opt->scene, "Scene file (.nff, .obj, .ply)")->required();
+    add_scene_input_options(sub, opt->input, false, false);
     sub->add_flag("--json", opt->json, "Print JSON instead of text");
     add_enum_option(sub, "--kd-preset", opt->preset, lcts::kKdPresetNames,
                     "kd-tree builder preset");

@@ -1,4 +1,4 @@
-// `radiosity solve [SCENE] [-o OUT.vtp] [--stats OUT.json] [--image OUT.png]
+// `radiosity solve [SCENE...] [--strict] [--light NAME=R,G,B] [--two-sided] [-o OUT.vtp] [--stats OUT.json] [--image OUT.png]
 // [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
 // [--receiver-variation R] [--source-variation S] [--min-area A] [--rays N] [--threads N]
 // [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG.
@@ -18,8 +18,10 @@
 #include "lcts/util/timer.h"
 #include "radiosity/cmd/commands.h"
 #include "radiosity/cmd/enum_option.h"
+#include "radiosity/cmd/scene_input.h"
 #include "radiosity/cmd/validators.h"
 #include "radiosity/leaf_mesh.h"
+#include "radiosity/orientation_warnings.h"
 #include "radiosity/picture.h"
 #include "radiosity/solver.h"
 #include "radiosity/stats_json.h"
@@ -29,7 +31,7 @@ namespace radiosity::cmd {
 namespace {
 
 struct SolveOptions {
-    std::string scene = "scenes/cornell-box.obj";
+    SceneInput input;  ///< scene files (none: the built-in Cornell box) and their options
     // Outputs asked for; when none is, the defaults out/<scene>.{vtp,json,png}.
     std::optional<std::string> output, stats, image, links;
     int resolution = 0;
@@ -57,7 +59,7 @@ SolveOutputs outputs_of(const SolveOptions& opt) {
     SolveOutputs o;
     if (!opt.output && !opt.stats && !opt.image && !opt.links) {
         const std::filesystem::path dir = "out";
-        const std::string stem = std::filesystem::path(opt.scene).stem().string();
+        const std::string stem = input_stem(opt.input);
         o.vtp = dir / (stem + ".vtp");
         o.json = dir / (stem + ".json");
         o.png = dir / (stem + ".png");
@@ -72,17 +74,19 @@ SolveOutputs outputs_of(const SolveOptions& opt) {
 
 void run_solve(const SolveOptions& opt) {
     const lcts::Stopwatch total;
-    if (!std::filesystem::exists(opt.scene))
-        throw lcts::InputError(
-            opt.scene, 0,
-            "scene file not found (the default scenes/cornell-box.obj is looked up "
-            "relative to the current directory: run from the project root or give "
-            "a scene path)");
     // Every output checked before any work, so that bad paths fail at once.
     const SolveOutputs outputs = outputs_of(opt);
-    lcts::check_output_paths(outputs.paths(), {opt.scene});
-    if (!opt.quiet) std::fprintf(stderr, "loading %s\n", opt.scene.c_str());
-    const lcts::Scene scene = lcts::load_scene(opt.scene);
+    lcts::check_output_paths(outputs.paths(), std::vector<std::filesystem::path>(
+                                                  opt.input.files.begin(),
+                                                  opt.input.files.end()));
+    if (!opt.quiet)
+        std::fprintf(stderr, "loading %s\n",
+                     opt.input.files.empty() ? "the built-in Cornell box"
+                                             : opt.input.files[0].c_str());
+    const lcts::Scene scene = load_input(opt.input);
+    std::vector<std::string> warnings = repair_warnings(scene);
+    for (const std::string& w : warnings)
+        std::fprintf(stderr, "radiosity: warning: %s\n", w.c_str());
 
     SolverParams params = opt.params;
     params.progress = !opt.quiet;
@@ -95,6 +99,10 @@ void run_solve(const SolveOptions& opt) {
     const double tree_seconds = clock.seconds();
     Solution sol = solve(scene, params, &tree);
     sol.stats.seconds_setup += tree_seconds;
+    for (const std::string& w : orientation_warnings(scene, sol, tree)) {
+        std::fprintf(stderr, "radiosity: warning: %s\n", w.c_str());
+        warnings.push_back(w);
+    }
 
     // All outputs are staged and committed together: a failure leaves every
     // earlier file as it was.
@@ -107,8 +115,9 @@ void run_solve(const SolveOptions& opt) {
         files.stage(*outputs.png, lcts::encode_png(render_solution(scene, sol, mesh, tree,
                                                                    opt.resolution)));
     if (outputs.json) {
-        const nlohmann::json stats = stats_json(scene, sol, params, clock.seconds(),
-                                                total.seconds(), command_line());
+        nlohmann::json stats = stats_json(scene, sol, params, clock.seconds(),
+                                          total.seconds(), command_line());
+        stats["warnings"] = warnings;
         files.stage(*outputs.json, stats.dump(2) + "\n");
     }
     files.commit();
@@ -122,7 +131,7 @@ void run_solve(const SolveOptions& opt) {
     std::printf(
         "%s: %zu elements, %zu links, %d refinement rounds, %d iterations, %llu "
         "visibility rays (%s), %.2f s\n",
-        opt.scene.c_str(), st.leaves, st.links, st.refinement_rounds, st.iterations,
+        scene.source.c_str(), st.leaves, st.links, st.refinement_rounds, st.iterations,
         static_cast<unsigned long long>(st.visibility.rays),
         std::string(lcts::method_name(params.visibility)).c_str(), total.seconds());
     for (const lcts::OutputPath& o : outputs.paths())
@@ -135,8 +144,7 @@ void add_solve_command(CLI::App& app) {
     auto opt = std::make_shared<SolveOptions>();
     CLI::App* sub = app.add_subcommand(
         "solve", "Hierarchical radiosity solution of a scene (.vtp, stats JSON, PNG)");
-    sub->add_option("scene", opt->scene, "Scene file (.obj, .nff, .ply)")
-        ->capture_default_str();
+    add_scene_input_options(sub, opt->input, true, true);
     sub->add_option("-o,--output", opt->output,
                     "Leaf mesh (.vtp). Without any of -o, --stats, --image and --links "
                     "the solve writes out/<scene>.vtp, .json and .png");

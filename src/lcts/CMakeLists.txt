@@ -2,7 +2,18 @@
 file(GLOB_RECURSE LCTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB_RECURSE LCTS_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 
-add_library(lcts STATIC ${LCTS_SOURCES} ${LCTS_HEADERS})
+# The built-in Cornell box (lcts::builtin_cornell_box): the scene files as text.
+set(LCTS_BUILTIN_SCENE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/builtin_scene_text.cpp)
+set(LCTS_BUILTIN_OBJ ${PROJECT_SOURCE_DIR}/scenes/cornell-box.obj)
+set(LCTS_BUILTIN_MTL ${PROJECT_SOURCE_DIR}/scenes/cornell-box.mtl)
+add_custom_command(OUTPUT ${LCTS_BUILTIN_SCENE_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LCTS_BUILTIN_SCENE_SOURCE}
+    "-DENTRIES=kCornellBoxObj=${LCTS_BUILTIN_OBJ}|kCornellBoxMtl=${LCTS_BUILTIN_MTL}"
+    -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${LCTS_BUILTIN_OBJ} ${LCTS_BUILTIN_MTL} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the built-in Cornell box" VERBATIM)
+
+add_library(lcts STATIC ${LCTS_SOURCES} ${LCTS_HEADERS} ${LCTS_BUILTIN_SCENE_SOURCE})
 add_library(lcts::lcts ALIAS lcts)
 target_include_directories(lcts PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>

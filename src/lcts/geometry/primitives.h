@@ -103,6 +103,12 @@ class Geometry {
     /// Vertices of a polygon or patch primitive.
     std::span<const Vec3> polygon_vertices(std::uint32_t prim) const;
     std::span<const Vec3> vertex_pool() const { return m_vertices; }
+    /// Unit shading normals of a patch primitive's vertices (for a polygon:
+    /// its plane normal, once per vertex).
+    std::span<const Vec3> polygon_normals(std::uint32_t prim) const {
+        const Polygon& p = polygon(prim);
+        return std::span<const Vec3>(m_normals).subspan(p.first, p.count);
+    }
 
     /// Closest intersection of `ray` with primitive `prim` in [tmin, tmax].
     bool intersect(std::uint32_t prim, const Ray& ray, float& t) const {

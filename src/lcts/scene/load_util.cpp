@@ -7,6 +7,8 @@
 #include <iterator>
 #include <sstream>
 
+#include "lcts/geometry/polygon.h"
+
 namespace lcts::detail {
 
 NumberStatus parse_float(std::string_view token, float& out) {
@@ -56,8 +58,10 @@ Material default_material() {
     return m;
 }
 
-void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
-                   const std::string& file, int line, const std::string& what) {
+FaceOutcome clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
+                          const std::string& file, int line, const std::string& what,
+                          const LoadOptions& options, LoadRepairs& repairs,
+                          std::vector<std::array<std::uint32_t, 3>>& triangles) {
     // Drop consecutive duplicates, including the closing vertex.
     std::size_t kept = 0;
     for (std::size_t i = 0; i < verts.size(); ++i) {
@@ -67,13 +71,24 @@ void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
         ++kept;
     }
     while (kept > 1 && verts[kept - 1] == verts[0]) --kept;
+    repairs.merged_vertices += verts.size() - kept;
     verts.resize(kept);
     if (normals) normals->resize(kept);
-    if (kept < 3)
-        throw InputError(
-            file, line,
-            what + " has fewer than 3 distinct vertices (" + std::to_string(kept) + ")");
     for (const Vec3& v : verts) check_coordinates(v, file, line, what);
+    if (normals) {
+        for (const Vec3& vn : *normals)
+            if (!(vn.squaredNorm() > 0.0f))
+                throw InputError(file, line,
+                                 what + " has a vertex normal of zero length");
+    }
+    if (kept < 3) {
+        if (!options.repair)
+            throw InputError(file, line,
+                             what + " has fewer than 3 distinct vertices (" +
+                                 std::to_string(kept) + ")");
+        ++repairs.degenerate_faces;
+        return FaceOutcome::Dropped;
+    }
 
     // Size, Newell normal and planarity in double precision.
     Aabb box;
@@ -81,8 +96,12 @@ void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
     const double size = static_cast<double>(box.extent().maxCoeff());
     const Vec3d n = newell_normal(verts);
     const double len = n.norm();
-    if (!(len > 1e-10 * size * size))
-        throw InputError(file, line, what + " is degenerate (zero area)");
+    if (!(len > 1e-10 * size * size)) {
+        if (!options.repair)
+            throw InputError(file, line, what + " is degenerate (zero area)");
+        ++repairs.degenerate_faces;
+        return FaceOutcome::Dropped;
+    }
     const Vec3d unit = n / len;
     Vec3d centroid = Vec3d::Zero();
     for (const Vec3& v : verts) centroid += v.cast<double>();
@@ -90,18 +109,40 @@ void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
     double max_dist = 0.0;
     for (const Vec3& v : verts)
         max_dist = std::max(max_dist, std::abs(unit.dot(v.cast<double>() - centroid)));
-    if (max_dist > 1e-3 * size)
+    if (max_dist <= 1e-3 * size) return FaceOutcome::Whole;
+    if (!options.repair)
         throw InputError(file, line,
                          what + " is not planar (a vertex lies " +
                              std::to_string(max_dist) +
                              " from its plane, tolerance 1e-3 of its size " +
                              std::to_string(size) + ")");
-    if (normals) {
-        for (const Vec3& vn : *normals)
-            if (!(vn.squaredNorm() > 0.0f))
-                throw InputError(file, line,
-                                 what + " has a vertex normal of zero length");
+
+    // Cut by ear clipping in the coordinate plane most nearly parallel to the
+    // polygon's; each triangle is planar by construction.
+    int drop = 0;
+    unit.cwiseAbs().maxCoeff(&drop);
+    const int axis_u = (drop + 1) % 3, axis_v = (drop + 2) % 3;
+    triangles.clear();
+    for (const auto& t : triangulate_polygon(verts, axis_u, axis_v)) {
+        const Vec3 tri[3] = {verts[t[0]], verts[t[1]], verts[t[2]]};
+        Aabb tbox;
+        for (const Vec3& v : tri) tbox.extend(v);
+        const double ts = static_cast<double>(tbox.extent().maxCoeff());
+        if (newell_normal(tri).norm() > 1e-10 * ts * ts) triangles.push_back(t);
     }
+    if (triangles.empty()) {
+        ++repairs.degenerate_faces;
+        return FaceOutcome::Dropped;
+    }
+    ++repairs.nonplanar_faces;
+    return FaceOutcome::Triangles;
+}
+
+void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
+                   const std::string& file, int line, const std::string& what) {
+    LoadRepairs unused;
+    std::vector<std::array<std::uint32_t, 3>> none;
+    clean_polygon(verts, normals, file, line, what, LoadOptions{}, unused, none);
 }
 
 namespace {

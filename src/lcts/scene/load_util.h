@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the scene loaders (not part of the public API).
 
+#include <array>
 #include <cstdint>
 #include <istream>
 #include <span>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "lcts/scene/error.h"
+#include "lcts/scene/load.h"
 #include "lcts/scene/scene.h"
 
 namespace lcts::detail {
@@ -29,11 +31,30 @@ std::string read_all(std::istream& in, const std::string& name);
 /// The material given to primitives without one (0.75 grey, no emission).
 Material default_material();
 
+/// What clean_polygon made of a face.
+enum class FaceOutcome {
+    Whole,      ///< keep the polygon as it is
+    Triangles,  ///< non-planar: keep the triangles written to `triangles`
+    Dropped,    ///< degenerate (fewer than 3 distinct vertices or zero area)
+};
+
 /// Drops consecutive duplicate vertices (and their normals, when `normals` is
-/// not null) including last == first, then checks the polygon as documented
-/// in load.h: at least three vertices, coordinates within kMaxCoordinate, not
-/// degenerate, planar; patch normals non-zero. Throws InputError(file, line, ...) naming
-/// the problem; messages start with `what`.
+/// not null) including last == first, counting them in
+/// repairs.merged_vertices, then checks the polygon as documented in load.h:
+/// at least three vertices, coordinates within kMaxCoordinate, not degenerate,
+/// planar; patch normals non-zero. Without options.repair every fault throws
+/// InputError(file, line, ...) naming the problem (messages start with
+/// `what`). With it, a degenerate face is Dropped and a non-planar one is cut
+/// by ear clipping in the plane of its Newell normal into Triangles (index
+/// triples into `verts`; Dropped when no triangle has area), each counted in
+/// `repairs`; coordinates and normals still throw.
+FaceOutcome clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
+                          const std::string& file, int line, const std::string& what,
+                          const LoadOptions& options, LoadRepairs& repairs,
+                          std::vector<std::array<std::uint32_t, 3>>& triangles);
+
+/// The strict form of clean_polygon: every fault throws (used where no repair
+/// applies); returns nothing as the face is always kept whole.
 void clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
                    const std::string& file, int line,
                    const std::string& what = "polygon");

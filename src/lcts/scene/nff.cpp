@@ -68,8 +68,8 @@ class Tokenizer {
 
 class NffParser {
   public:
-    NffParser(std::string_view text, const std::string& name)
-        : m_tokens(text), m_name(name) {
+    NffParser(std::string_view text, const std::string& name, const LoadOptions& options)
+        : m_tokens(text), m_name(name), m_options(options) {
         m_scene.source = name;
     }
 
@@ -282,19 +282,40 @@ class NffParser {
             m_verts.push_back(vec3("polygon vertex"));
             if (patch) m_normals.push_back(vec3("patch normal"));
         }
-        detail::clean_polygon(m_verts, patch ? &m_normals : nullptr, m_name,
-                              m_record_line, patch ? "patch" : "polygon");
-        if (const std::int64_t first = m_coincident.add(m_verts, m_record_line);
-            first >= 0)
-            fail(m_record_line, "polygon coincides with the polygon of line " +
-                                    std::to_string(first) +
-                                    " (same vertices, same side)");
-        add_primitive(patch ? m_scene.geometry.add_polygon(m_verts, m_normals)
-                            : m_scene.geometry.add_polygon(m_verts));
+        const detail::FaceOutcome outcome = detail::clean_polygon(
+            m_verts, patch ? &m_normals : nullptr, m_name, m_record_line,
+            patch ? "patch" : "polygon", m_options, m_scene.repairs, m_triangles);
+        if (outcome == detail::FaceOutcome::Dropped) return;
+        if (outcome == detail::FaceOutcome::Whole) {
+            add_polygon(m_verts, patch ? m_normals : std::vector<Vec3>{});
+            return;
+        }
+        for (const auto& t : m_triangles) {
+            std::vector<Vec3> tri{m_verts[t[0]], m_verts[t[1]], m_verts[t[2]]}, tn;
+            if (patch) tn = {m_normals[t[0]], m_normals[t[1]], m_normals[t[2]]};
+            add_polygon(tri, tn);
+        }
+    }
+
+    // Adds one checked polygon (a patch when `normals` is not empty), or drops
+    // it when it coincides with an earlier one and repairs are on.
+    void add_polygon(std::span<const Vec3> verts, std::span<const Vec3> normals) {
+        if (const std::int64_t first = m_coincident.add(verts, m_record_line);
+            first >= 0) {
+            if (!m_options.repair)
+                fail(m_record_line, "polygon coincides with the polygon of line " +
+                                        std::to_string(first) +
+                                        " (same vertices, same side)");
+            ++m_scene.repairs.duplicate_faces;
+            return;
+        }
+        add_primitive(m_scene.geometry.add_polygon(verts, normals));
     }
 
     Tokenizer m_tokens;
     const std::string& m_name;
+    const LoadOptions& m_options;
+    std::vector<std::array<std::uint32_t, 3>> m_triangles;  // of a non-planar polygon
     Scene m_scene;
     std::map<std::array<float, 8>, std::uint32_t> m_material_of;
     std::int64_t m_current = -1;  // current material, -1: none yet
@@ -307,9 +328,9 @@ class NffParser {
 
 }  // namespace
 
-Scene load_nff(std::istream& in, const std::string& name) {
+Scene load_nff(std::istream& in, const std::string& name, const LoadOptions& options) {
     const std::string text = detail::read_all(in, name);
-    return NffParser(text, name).parse();
+    return NffParser(text, name, options).parse();
 }
 
 }  // namespace lcts

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "lcts/scene/load.h"
 #include "lcts/scene/load_util.h"
@@ -15,8 +16,9 @@ namespace {
 
 class ObjParser {
   public:
-    ObjParser(const std::string& name, const std::filesystem::path& mtl_dir)
-        : m_name(name), m_mtl_dir(mtl_dir) {
+    ObjParser(const std::string& name, const MtlResolver& resolve,
+              const LoadOptions& options)
+        : m_name(name), m_resolve(resolve), m_options(options) {
         m_scene.source = name;
     }
 
@@ -71,7 +73,29 @@ class ObjParser {
             parse_face(w);
         } else if (key == "mtllib") {
             if (w.size() < 2) fail("mtllib without a file name");
-            for (std::size_t i = 1; i < w.size(); ++i) load_library(std::string(w[i]));
+            // The whole rest of the line first: writers put names with blanks
+            // there unquoted (`mtllib my room.mtl`).
+            std::string whole;
+            for (std::size_t i = 1; i < w.size(); ++i) {
+                if (i > 1) whole += ' ';
+                whole += w[i];
+            }
+            if (std::optional<MtlText> lib = m_resolve(whole)) {
+                load_library(whole, *lib);
+            } else {
+                if (w.size() == 2)
+                    fail("cannot open material library '" + detail::printable(whole) +
+                         "'");
+                for (std::size_t i = 1; i < w.size(); ++i) {
+                    const std::string file(w[i]);
+                    std::optional<MtlText> part = m_resolve(file);
+                    if (!part)
+                        fail("cannot open material library '" +
+                             detail::printable(whole) + "' (nor '" +
+                             detail::printable(file) + "')");
+                    load_library(file, *part);
+                }
+            }
         } else if (key == "usemtl") {
             std::string mname;
             for (std::size_t i = 1; i < w.size(); ++i) {
@@ -198,15 +222,33 @@ class ObjParser {
                 if (!n.empty()) index(n, m_normals, "normal");
             }
         }
-        detail::clean_polygon(m_face, nullptr, m_name, m_line);
-        if (const std::int64_t first = m_coincident.add(m_face, m_line); first >= 0)
-            fail("face coincides with the face of line " + std::to_string(first) +
-                 " (same vertices, same side)");
-        const std::uint32_t prim =
-            m_face.size() == 3
-                ? m_scene.geometry.add_triangle(m_face[0], m_face[1], m_face[2])
-                : m_scene.geometry.add_polygon(m_face);
-        (void)prim;
+        const detail::FaceOutcome outcome =
+            detail::clean_polygon(m_face, nullptr, m_name, m_line, "polygon", m_options,
+                                  m_scene.repairs, m_triangles);
+        if (outcome == detail::FaceOutcome::Dropped) return;
+        if (outcome == detail::FaceOutcome::Whole) {
+            add_polygon(m_face);
+            return;
+        }
+        for (const auto& t : m_triangles) {
+            const std::array<Vec3, 3> tri{m_face[t[0]], m_face[t[1]], m_face[t[2]]};
+            add_polygon(tri);
+        }
+    }
+
+    // Adds one checked polygon of the current face with its attributes.
+    void add_polygon(std::span<const Vec3> verts) {
+        if (const std::int64_t first = m_coincident.add(verts, m_line); first >= 0) {
+            if (!m_options.repair)
+                fail("face coincides with the face of line " + std::to_string(first) +
+                     " (same vertices, same side)");
+            ++m_scene.repairs.duplicate_faces;
+            return;
+        }
+        if (verts.size() == 3)
+            m_scene.geometry.add_triangle(verts[0], verts[1], verts[2]);
+        else
+            m_scene.geometry.add_polygon(verts);
         if (m_current < 0) {
             m_current = static_cast<std::int64_t>(m_scene.materials.size());
             m_scene.materials.push_back(detail::default_material());
@@ -228,15 +270,10 @@ class ObjParser {
         return k;
     }
 
-    void load_library(const std::string& file) {
+    void load_library(const std::string& file, const MtlText& lib) {
         if (!m_libraries.insert(file).second) return;
-        const std::filesystem::path path = m_mtl_dir / file;
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(path, ec))
-            fail("cannot open material library '" + detail::printable(file) + "'");
-        std::ifstream in(path, std::ios::binary);
-        if (!in) fail("cannot open material library '" + detail::printable(file) + "'");
-        for (Material& m : load_mtl(in, path.string())) {
+        std::istringstream in(lib.text);
+        for (Material& m : load_mtl(in, lib.name)) {
             if (m_material_of.count(m.name))
                 fail("material '" + detail::printable(m.name) +
                      "' defined in two libraries");
@@ -246,7 +283,9 @@ class ObjParser {
     }
 
     const std::string& m_name;
-    std::filesystem::path m_mtl_dir;
+    const MtlResolver& m_resolve;
+    const LoadOptions& m_options;
+    std::vector<std::array<std::uint32_t, 3>> m_triangles;  // of a non-planar face
     Scene m_scene;
     int m_line = 0;
     std::vector<Vec3> m_vertices;
@@ -262,12 +301,28 @@ class ObjParser {
 
 }  // namespace
 
-Scene load_obj(std::istream& in, const std::string& name,
-               const std::filesystem::path& mtl_dir) {
+MtlResolver mtl_files_in(const std::filesystem::path& dir) {
+    return [dir](const std::string& file) -> std::optional<MtlText> {
+        const std::filesystem::path path = dir / file;
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+        std::ifstream in(path, std::ios::binary);
+        if (!in) return std::nullopt;
+        return MtlText{detail::read_all(in, path.string()), path.string()};
+    };
+}
+
+Scene load_obj(std::istream& in, const std::string& name, const MtlResolver& resolve,
+               const LoadOptions& options) {
     const std::string text = detail::read_all(in, name);
-    Scene scene = ObjParser(name, mtl_dir).parse(text);
+    Scene scene = ObjParser(name, resolve, options).parse(text);
     detail::check_emitted_power(scene, name);
     return scene;
+}
+
+Scene load_obj(std::istream& in, const std::string& name,
+               const std::filesystem::path& mtl_dir, const LoadOptions& options) {
+    return load_obj(in, name, mtl_files_in(mtl_dir), options);
 }
 
 }  // namespace lcts

@@ -118,8 +118,8 @@ struct FaceRow {
 
 class PlyReader {
   public:
-    PlyReader(std::string_view text, const std::string& name)
-        : m_text(text), m_name(name) {}
+    PlyReader(std::string_view text, const std::string& name, const LoadOptions& options)
+        : m_text(text), m_name(name), m_options(options) {}
 
     Scene read() {
         parse_header();
@@ -248,10 +248,11 @@ class PlyReader {
                     ++xyz;
                 }
                 if (xyz != 3) fail(line, "vertex element needs properties x, y and z");
+                m_vertex_colours = assign_colour_roles(el);
             } else if (el.name == "face") {
                 if (m_face_element) fail(line, "two face elements");
                 m_face_element = e;
-                int lists = 0, colours = 0;
+                int lists = 0;
                 for (PlyProperty& p : el.properties) {
                     if (p.list &&
                         (p.name == "vertex_indices" || p.name == "vertex_index")) {
@@ -259,30 +260,45 @@ class PlyReader {
                             fail(line, "vertex indices must be integers");
                         p.role = Role::Indices;
                         ++lists;
-                    } else if (!p.list && (p.name == "red" || p.name == "green" ||
-                                           p.name == "blue")) {
-                        // Colours in uchar (0-255) or float (0-1); other types
-                        // are stepped over.
-                        if (p.type != PlyType::UInt8 && is_integer(p.type)) continue;
-                        p.role = p.name == "red"     ? Role::Red
-                                 : p.name == "green" ? Role::Green
-                                                     : Role::Blue;
-                        ++colours;
                     }
                 }
                 if (lists != 1) fail(line, "face element needs one vertex_indices list");
-                m_face_colours = colours == 3;
-                if (!m_face_colours)
-                    for (PlyProperty& p : el.properties)
-                        if (p.role == Role::Red || p.role == Role::Green ||
-                            p.role == Role::Blue)
-                            p.role = Role::Skip;
+                m_face_colours = assign_colour_roles(el);
             }
         }
         if (!m_vertex_element || m_elements[*m_vertex_element].count == 0)
             fail(line, "PLY file has no vertices");
         if (!m_face_element || m_elements[*m_face_element].count == 0)
             fail(line, "PLY file has no faces");
+    }
+
+    // Scalar `red`, `green` and `blue` in uchar (0-255) or float (0-1) become
+    // colour roles when all three are there; other types are stepped over.
+    static bool assign_colour_roles(PlyElement& el) {
+        int colours = 0;
+        for (PlyProperty& p : el.properties) {
+            if (p.list || (p.name != "red" && p.name != "green" && p.name != "blue"))
+                continue;
+            if (p.type != PlyType::UInt8 && is_integer(p.type)) continue;
+            p.role = p.name == "red"     ? Role::Red
+                     : p.name == "green" ? Role::Green
+                                         : Role::Blue;
+            ++colours;
+        }
+        if (colours == 3) return true;
+        for (PlyProperty& p : el.properties)
+            if (p.role == Role::Red || p.role == Role::Green || p.role == Role::Blue)
+                p.role = Role::Skip;
+        return false;
+    }
+
+    // The index of `rgb` among the distinct colours, appended when new.
+    std::int32_t colour_index(const Vec3& rgb) {
+        const auto [it, inserted] =
+            m_colour_of.try_emplace(std::array{rgb.x(), rgb.y(), rgb.z()},
+                                    static_cast<std::int32_t>(m_colours.size()));
+        if (inserted) m_colours.push_back(rgb);
+        return it->second;
     }
 
     // --------------------------------------------------------------- body
@@ -440,19 +456,17 @@ class PlyReader {
                         for (std::size_t i = 0; i < count; ++i) value(p.type, false);
                     }
                 }
-                if (is_vertex) m_vertices.push_back(xyz);
+                if ((is_vertex && m_vertex_colours) || (is_face && m_face_colours))
+                    if ((rgb.array() < 0.0f).any() || (rgb.array() > 1.0f).any())
+                        fail_row("colour outside [0, 1]");
+                if (is_vertex) {
+                    m_vertices.push_back(xyz);
+                    if (m_vertex_colours) m_vertex_rgb.push_back(rgb);
+                }
                 if (!is_face) continue;
                 row.line = m_row_line;
                 row.offset = m_row_offset;
-                if (m_face_colours) {
-                    if ((rgb.array() < 0.0f).any() || (rgb.array() > 1.0f).any())
-                        fail_row("colour outside [0, 1]");
-                    const auto [it, inserted] = m_colour_of.try_emplace(
-                        std::array{rgb.x(), rgb.y(), rgb.z()},
-                        static_cast<std::int32_t>(m_colours.size()));
-                    if (inserted) m_colours.push_back(rgb);
-                    row.colour = it->second;
-                }
+                if (m_face_colours) row.colour = colour_index(rgb);
                 m_faces.push_back(row);
             }
         }
@@ -478,9 +492,11 @@ class PlyReader {
         Scene scene;
         scene.source = m_name;
         std::optional<std::uint32_t> plain;  // the default material, once used
-        std::vector<std::int64_t> material_of_colour(m_colours.size(), -1);
+        std::vector<std::int64_t> material_of_colour;
         std::vector<Vec3> verts;
         std::vector<long long> sorted;
+        std::vector<std::array<std::uint32_t, 3>> triangles;
+        std::vector<std::vector<Vec3>> pieces;
         detail::CoincidentFaces coincident;
         const long long vertex_count = static_cast<long long>(m_vertices.size());
         for (std::size_t k = 0; k < m_faces.size(); ++k) {
@@ -495,64 +511,97 @@ class PlyReader {
                     fail(line, what + ": vertex index " + std::to_string(i) +
                                    " out of range (" + std::to_string(vertex_count) +
                                    " vertices)");
-            sorted.assign(ids.begin(), ids.end());
-            std::sort(sorted.begin(), sorted.end());
-            const auto repeated = std::adjacent_find(sorted.begin(), sorted.end());
-            if (repeated != sorted.end())
-                fail(line, what + ": repeated vertex index " + std::to_string(*repeated));
+            if (!m_options.repair) {
+                sorted.assign(ids.begin(), ids.end());
+                std::sort(sorted.begin(), sorted.end());
+                const auto repeated = std::adjacent_find(sorted.begin(), sorted.end());
+                if (repeated != sorted.end())
+                    fail(line,
+                         what + ": repeated vertex index " + std::to_string(*repeated));
+            }
             verts.clear();
             for (const long long i : ids)
                 verts.push_back(m_vertices[static_cast<std::size_t>(i)]);
-            detail::clean_polygon(verts, nullptr, m_name, line, what);
-            if (const std::int64_t first =
-                    coincident.add(verts, static_cast<std::int64_t>(k));
-                first >= 0) {
-                const FaceRow& g = m_faces[static_cast<std::size_t>(first)];
-                fail(line,
-                     what + " coincides with face " + std::to_string(first) +
-                         (binary() ? " (byte offset " + std::to_string(g.offset) + ")"
-                                   : " of line " + std::to_string(g.line)) +
-                         " (same vertices, same side)");
-            }
-            if (verts.size() == 3)
-                scene.geometry.add_triangle(verts[0], verts[1], verts[2]);
+            const detail::FaceOutcome outcome = detail::clean_polygon(
+                verts, nullptr, m_name, line, what, m_options, scene.repairs, triangles);
+            if (outcome == detail::FaceOutcome::Dropped) continue;
+            pieces.clear();
+            if (outcome == detail::FaceOutcome::Whole)
+                pieces.push_back(verts);
             else
-                scene.geometry.add_polygon(verts);
+                for (const auto& t : triangles)
+                    pieces.push_back({verts[t[0]], verts[t[1]], verts[t[2]]});
 
-            // The face's material: its colour, or the default.
-            std::uint32_t material = 0;
-            if (f.colour < 0) {
-                if (!plain) {
-                    plain = static_cast<std::uint32_t>(scene.materials.size());
-                    scene.materials.push_back(detail::default_material());
-                }
-                material = *plain;
-            } else {
-                std::int64_t& m = material_of_colour[static_cast<std::size_t>(f.colour)];
-                if (m < 0) {
-                    m = static_cast<std::int64_t>(scene.materials.size());
-                    Material mat;
-                    mat.name = "ply-colour-" + std::to_string(f.colour);
-                    mat.color = mat.reflectance =
-                        m_colours[static_cast<std::size_t>(f.colour)];
-                    mat.emission = Vec3::Zero();
-                    scene.materials.push_back(mat);
-                }
-                material = static_cast<std::uint32_t>(m);
+            // The face's material: its colour, its vertices' mean colour (to
+            // 1/255), or the default.
+            std::int32_t colour = f.colour;
+            if (colour < 0 && m_vertex_colours) {
+                Vec3 sum = Vec3::Zero();
+                for (const long long i : ids) sum += m_vertex_rgb[static_cast<std::size_t>(i)];
+                const Vec3 mean = sum / static_cast<float>(ids.size());
+                colour = colour_index((mean * 255.0f).array().round() / 255.0f);
             }
-            scene.prim_material.push_back(material);
-            scene.prim_line.push_back(static_cast<std::uint32_t>(line));
+            const std::uint32_t material = face_material(scene, colour, plain,
+                                                         material_of_colour);
+            for (const std::vector<Vec3>& piece : pieces) {
+                if (const std::int64_t first =
+                        coincident.add(piece, static_cast<std::int64_t>(k));
+                    first >= 0) {
+                    if (m_options.repair) {
+                        ++scene.repairs.duplicate_faces;
+                        continue;
+                    }
+                    const FaceRow& g = m_faces[static_cast<std::size_t>(first)];
+                    fail(line,
+                         what + " coincides with face " + std::to_string(first) +
+                             (binary() ? " (byte offset " + std::to_string(g.offset) + ")"
+                                       : " of line " + std::to_string(g.line)) +
+                             " (same vertices, same side)");
+                }
+                if (piece.size() == 3)
+                    scene.geometry.add_triangle(piece[0], piece[1], piece[2]);
+                else
+                    scene.geometry.add_polygon(piece);
+                scene.prim_material.push_back(material);
+                scene.prim_line.push_back(static_cast<std::uint32_t>(line));
+            }
         }
         return scene;
     }
 
+    // The material of colour index `colour` (-1: the default material), made
+    // on first use.
+    std::uint32_t face_material(Scene& scene, std::int32_t colour,
+                                std::optional<std::uint32_t>& plain,
+                                std::vector<std::int64_t>& material_of_colour) const {
+        if (colour < 0) {
+            if (!plain) {
+                plain = static_cast<std::uint32_t>(scene.materials.size());
+                scene.materials.push_back(detail::default_material());
+            }
+            return *plain;
+        }
+        material_of_colour.resize(m_colours.size(), -1);
+        std::int64_t& m = material_of_colour[static_cast<std::size_t>(colour)];
+        if (m < 0) {
+            m = static_cast<std::int64_t>(scene.materials.size());
+            Material mat;
+            mat.name = "ply-colour-" + std::to_string(colour);
+            mat.color = mat.reflectance = m_colours[static_cast<std::size_t>(colour)];
+            mat.emission = Vec3::Zero();
+            scene.materials.push_back(mat);
+        }
+        return static_cast<std::uint32_t>(m);
+    }
+
     std::string_view m_text;
     const std::string& m_name;
+    const LoadOptions& m_options;
     PlyFormat m_format = PlyFormat::Ascii;
     bool m_swap = false;
     std::vector<PlyElement> m_elements;
     std::optional<std::size_t> m_vertex_element, m_face_element;
-    bool m_face_colours = false;
+    bool m_face_colours = false, m_vertex_colours = false;
     int m_header_end = 0;  // line of end_header
 
     // Reading position.
@@ -567,15 +616,16 @@ class PlyReader {
     std::vector<Vec3> m_vertices;
     std::vector<long long> m_indices;
     std::vector<FaceRow> m_faces;
+    std::vector<Vec3> m_vertex_rgb;  // per vertex, with m_vertex_colours
     std::vector<Vec3> m_colours;
     std::map<std::array<float, 3>, std::int32_t> m_colour_of;
 };
 
 }  // namespace
 
-Scene load_ply(std::istream& in, const std::string& name) {
+Scene load_ply(std::istream& in, const std::string& name, const LoadOptions& options) {
     const std::string text = detail::read_all(in, name);
-    return PlyReader(text, name).read();
+    return PlyReader(text, name, options).read();
 }
 
 }  // namespace lcts

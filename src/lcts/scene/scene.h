@@ -20,6 +20,10 @@ struct Material {
     Vec3 color = Vec3::Constant(0.75f);  ///< display colour (NFF colour, MTL Kd)
     Vec3 reflectance = Vec3::Constant(0.75f);
     Vec3 emission = Vec3::Zero();
+    /// Emits and receives on both sides (`radiosity solve --two-sided`);
+    /// otherwise only on the front, the side counter-clockwise vertex order
+    /// faces (right-hand rule).
+    bool two_sided = false;
 };
 
 /// Pinhole camera in NFF's convention: `angle` (degrees) is the full angle
@@ -43,11 +47,32 @@ struct PointLight {
     Vec3 color = Vec3::Ones();
 };
 
+/// What a tolerant load (LoadOptions::repair) changed, by kind; all zero when
+/// nothing was repaired.
+struct LoadRepairs {
+    std::uint64_t merged_vertices = 0;   ///< consecutive duplicate vertices merged
+    std::uint64_t degenerate_faces = 0;  ///< zero-area faces dropped
+    std::uint64_t nonplanar_faces = 0;   ///< non-planar faces cut into triangles
+    std::uint64_t duplicate_faces = 0;   ///< exactly coincident faces dropped
+
+    LoadRepairs& operator+=(const LoadRepairs& o) {
+        merged_vertices += o.merged_vertices;
+        degenerate_faces += o.degenerate_faces;
+        nonplanar_faces += o.nonplanar_faces;
+        duplicate_faces += o.duplicate_faces;
+        return *this;
+    }
+};
+
 /// The name index of a primitive without an object or group name.
 inline constexpr std::uint32_t kNoName = 0xffffffffu;
 
 struct Scene {
     std::string source;  ///< file the scene came from, or a built-in name
+    /// Scenes merged from several files (load_scenes): the files, and per
+    /// primitive the index of its file. Both empty for one file (Scene::source).
+    std::vector<std::string> files;
+    std::vector<std::uint32_t> prim_file;
     Geometry geometry;
     std::vector<std::uint32_t> prim_material;  ///< material index per primitive
     std::vector<std::uint32_t> prim_line;      ///< source line per primitive (0: none)
@@ -61,10 +86,15 @@ struct Scene {
     std::optional<Camera> camera;
     std::vector<PointLight> lights;
     Vec3 background = Vec3::Zero();
+    LoadRepairs repairs;  ///< what the loader repaired
 
     std::uint32_t primitive_count() const { return geometry.size(); }
     const Material& material_of(std::uint32_t prim) const {
         return materials[prim_material[prim]];
+    }
+    /// The file primitive `prim` came from (for messages with Scene::prim_line).
+    const std::string& source_of(std::uint32_t prim) const {
+        return prim < prim_file.size() ? files[prim_file[prim]] : source;
     }
 };
 

@@ -1,0 +1,123 @@
+// Sides: a box with outward normals (as a modelling tool's cube) around a
+// light goes dark and is flagged; two-sided surfaces light it, for every
+// visibility oracle, and a two-sided panel equals a back-to-back pair.
+#include <gtest/gtest.h>
+
+#include "lcts/kdtree/kdtree.h"
+#include "radiosity/orientation_warnings.h"
+#include "radiosity/solver.h"
+#include "radiosity_test_util.h"
+
+namespace radiosity {
+namespace {
+
+using lcts::Vec3;
+using test::SceneBuilder;
+
+// A 2 m box whose walls face outwards (counter-clockwise seen from outside),
+// and a light quad inside near the top facing down.
+SceneBuilder inverted_box() {
+    SceneBuilder sb;
+    const auto wall = sb.material(Vec3(0.6f, 0.5f, 0.4f), Vec3::Zero());
+    const auto lamp = sb.material(Vec3::Constant(0.3f), Vec3(4, 4, 4));
+    const float a = 0.0f, b = 2.0f;
+    sb.quad({a, a, a}, {a, a, b}, {a, b, b}, {a, b, a}, wall);  // −x face, n = −x
+    sb.quad({b, a, a}, {b, b, a}, {b, b, b}, {b, a, b}, wall);  // +x
+    sb.quad({a, a, a}, {b, a, a}, {b, a, b}, {a, a, b}, wall);  // −y
+    sb.quad({a, b, a}, {a, b, b}, {b, b, b}, {b, b, a}, wall);  // +y
+    sb.quad({a, a, a}, {a, b, a}, {b, b, a}, {b, a, a}, wall);  // −z
+    sb.quad({a, a, b}, {b, a, b}, {b, b, b}, {a, b, b}, wall);  // +z
+    sb.quad({0.8f, 1.8f, 0.8f}, {1.2f, 1.8f, 0.8f}, {1.2f, 1.8f, 1.2f},
+            {0.8f, 1.8f, 1.2f}, lamp);  // faces −y
+    return sb;
+}
+
+SolverParams quick_params() {
+    SolverParams p;
+    p.eps = 1e-3;
+    p.min_area = 1e-3;
+    return p;
+}
+
+TEST(TwoSided, OutwardBoxGoesDarkAndIsFlagged) {
+    const SceneBuilder sb = inverted_box();
+    const lcts::KdTree tree(sb.scene.geometry, lcts::KdBuildParams::standard());
+    EXPECT_TRUE(scene_is_closed(sb.scene, tree));
+    const Solution sol = solve(sb.scene, quick_params(), &tree);
+    EXPECT_NEAR(sol.stats.escaped, sol.stats.emitted, 1e-9 * sol.stats.emitted);
+    const std::vector<std::string> w = orientation_warnings(sb.scene, sol, tree);
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_NE(w[0].find("100% of the emitted power escapes"), std::string::npos) << w[0];
+    EXPECT_NE(w[1].find("6 surfaces"), std::string::npos) << w[1];
+}
+
+TEST(TwoSided, TwoSidedSurfacesLightTheOutwardBoxWithEveryOracle) {
+    SceneBuilder sb = inverted_box();
+    for (lcts::Material& m : sb.scene.materials) m.two_sided = true;
+    const lcts::KdTree tree(sb.scene.geometry, lcts::KdBuildParams::standard());
+    for (const auto& [method, name] : lcts::kVisibilityMethodNames) {
+        SCOPED_TRACE(std::string(name));
+        SolverParams p = quick_params();
+        p.visibility = method;
+        const Solution sol = solve(sb.scene, p, &tree);
+        // One patch per side; the light emits from both.
+        EXPECT_EQ(sol.patches.size(), 14u);
+        EXPECT_NEAR(sol.stats.emitted, 2.0 * 4.0 * 0.16, 1e-5);
+        // Closed: what is emitted is absorbed (the box's insides and the
+        // light's two sides see each other).
+        EXPECT_LT(std::abs(sol.stats.escaped), 0.02 * sol.stats.emitted);
+        EXPECT_GT(sol.stats.absorbed, 0.98 * sol.stats.emitted);
+        // Each wall's inner side (the back) is lit, its outer side not.
+        for (std::uint32_t i = 0; i < 12; i += 2) {
+            EXPECT_EQ(sol.elements[i].radiosity.maxCoeff(), 0.0f) << "outer side " << i;
+            EXPECT_GT(sol.elements[i + 1].radiosity.maxCoeff(), 0.1f) << "inner side " << i;
+        }
+        EXPECT_TRUE(orientation_warnings(sb.scene, sol, tree).empty());
+    }
+}
+
+// A thin panel in an inward box, lit from one side: as one two-sided
+// primitive and as two one-sided primitives back to back, for every oracle.
+// Neither side may shadow the other's links (segments start on the shared
+// plane), so both give the same radiosity on each side.
+TEST(TwoSided, TwoSidedPanelEqualsABackToBackPair) {
+    auto scene = [](bool two_sided_panel) {
+        SceneBuilder sb;
+        const auto wall = sb.material(Vec3::Constant(0.5f), Vec3::Zero());
+        const auto lamp = sb.material(Vec3::Constant(0.3f), Vec3(4, 4, 4));
+        const auto panel = sb.material(Vec3::Constant(0.7f), Vec3::Zero());
+        sb.box_inward(Vec3::Zero(), Vec3(2, 2, 2), wall);
+        sb.scene.prim_material[0] = lamp;  // the −x wall emits towards +x
+        // The panel: the plane x = 1, facing −x (towards the light) ...
+        const Vec3 a(1, 0.5f, 0.5f), b(1, 0.5f, 1.5f), c(1, 1.5f, 1.5f), d(1, 1.5f, 0.5f);
+        sb.quad(a, b, c, d, panel);
+        if (two_sided_panel)
+            sb.scene.materials[panel].two_sided = true;
+        else
+            sb.quad(d, c, b, a, panel);  // ... and its back, facing +x
+        return sb;
+    };
+    const SceneBuilder one = scene(true), pair = scene(false);
+    const lcts::KdTree tree_one(one.scene.geometry, lcts::KdBuildParams::standard());
+    const lcts::KdTree tree_pair(pair.scene.geometry, lcts::KdBuildParams::standard());
+    for (const auto& [method, name] : lcts::kVisibilityMethodNames) {
+        SCOPED_TRACE(std::string(name));
+        SolverParams p = quick_params();
+        p.visibility = method;
+        const Solution s1 = solve(one.scene, p, &tree_one);
+        const Solution s2 = solve(pair.scene, p, &tree_pair);
+        ASSERT_EQ(s1.patches.size(), 8u);
+        ASSERT_EQ(s2.patches.size(), 8u);
+        for (std::uint32_t side = 6; side < 8; ++side) {
+            const Vec3 b1 = s1.elements[side].radiosity, b2 = s2.elements[side].radiosity;
+            EXPECT_GT(b1.x(), 0.0f) << side;
+            EXPECT_NEAR(b1.x(), b2.x(), 0.02f * b1.x()) << "side " << side;
+        }
+        // The lit side is much brighter than the other.
+        EXPECT_GT(s1.elements[6].radiosity.x(), 2.0f * s1.elements[7].radiosity.x());
+        EXPECT_LT(std::abs(s2.stats.escaped), 0.02 * s2.stats.emitted);
+    }
+}
+
+}  // namespace
+}  // namespace radiosity
