@@ -19,10 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::RunResult;
 
-std::string quote(const fs::path& p) {
-    return "'" + p.string() + "'";
-}
-
 nlohmann::json read_json(const fs::path& p) {
     std::ifstream in(p);
     return nlohmann::json::parse(in);
@@ -197,14 +193,14 @@ TEST_F(CliInput, UnknownLightNamesAndBadValuesExitTwo) {
 }
 
 TEST_F(CliInput, TolerantByDefaultStrictOnRequest) {
-    // A 4 m wall with one vertex 1 cm off its plane, a zero-area face and a
+    // A 4 m wall with one vertex 5 cm off its plane, a zero-area face and a
     // duplicate face, lit by a small quad; the material library's name has a
     // blank.
     write("my room.mtl", "newmtl lamp\nKe 5 5 5\n");
     write("room.obj", R"(mtllib my room.mtl
 v 0 0 0
 v 4 0 0
-v 4 4 0.01
+v 4 4 0.05
 v 0 4 0
 v 1 1 1
 v 2 1 1

@@ -57,10 +57,10 @@ class TempDir : public ::testing::Test {
     fs::path m_dir;
 };
 
-// A 4 m quad with one corner 1 cm off the plane of the other three.
+// A 4 m quad with one corner 5 cm off the plane of the other three.
 const char* kOffPlane = R"(v 0 0 0
 v 4 0 0
-v 4 4 0.01
+v 4 4 0.05
 v 0 4 0
 f 1 2 3 4
 )";
@@ -82,7 +82,7 @@ TEST(SceneRepair, NonPlanarFaceIsCutIntoTrianglesOrRefused) {
     EXPECT_EQ(s.repairs.nonplanar_faces, 1u);
     EXPECT_EQ(s.repairs.degenerate_faces, 0u);
     // The two triangles cover the quad: area close to 16 m².
-    EXPECT_NEAR(total_area(s), 16.0, 1e-3);
+    EXPECT_NEAR(total_area(s), 16.0, 1e-2);
 }
 
 TEST(SceneRepair, ZeroAreaFacesAreDroppedOrRefused) {
@@ -135,7 +135,7 @@ f 4 3 2 1
 }
 
 TEST(SceneRepair, NffAndPlyRepairToo) {
-    const std::string nff = "p 4\n0 0 0\n4 0 0\n4 4 0.01\n0 4 0\np 3\n0 0 0\n1 0 0\n2 0 0\n";
+    const std::string nff = "p 4\n0 0 0\n4 0 0\n4 4 0.05\n0 4 0\np 3\n0 0 0\n1 0 0\n2 0 0\n";
     std::istringstream strict_in(nff);
     EXPECT_THROW(load_nff(strict_in, "t.nff"), InputError);
     std::istringstream in(nff);
@@ -348,16 +348,23 @@ f 2 3 7 6
     const std::vector<Facing> f = facing_lights(s);
     for (int p = 0; p < 6; ++p) EXPECT_EQ(f[static_cast<std::size_t>(p)], Facing::Away) << p;
     EXPECT_EQ(f[6], Facing::Light);
-    // The Cornell box faces its light.
+    // The Cornell box: the walls and the floor face its light, the ceiling
+    // lies in its plane, and only faces of the blocks turn away from it.
     const Scene box = builtin_cornell_box();
     const std::vector<Facing> g = facing_lights(box);
-    int towards = 0, away = 0;
-    for (const Facing x : g) {
-        towards += x == Facing::Towards;
-        away += x == Facing::Away;
+    auto group = [&](std::uint32_t p) { return box.group_names[box.prim_group[p]]; };
+    for (std::uint32_t p = 0; p < box.primitive_count(); ++p) {
+        const std::string name = group(p);
+        if (name == "floor" || name == "back_wall" || name == "red_wall" ||
+            name == "green_wall")
+            EXPECT_EQ(g[p], Facing::Towards) << name;
+        else if (name == "ceiling")
+            EXPECT_EQ(g[p], Facing::Neither) << name;
+        else if (name == "light")
+            EXPECT_EQ(g[p], Facing::Light) << name;
+        else if (g[p] == Facing::Away)
+            EXPECT_TRUE(name == "short_block" || name == "tall_block") << name;
     }
-    EXPECT_EQ(away, 0);
-    EXPECT_GT(towards, 10);
 }
 
 }  // namespace

@@ -164,8 +164,8 @@ void run_info(const InfoOptions& opt) {
                     box.lo.z(), box.hi.x(), box.hi.y(), box.hi.z());
     }
     std::printf(
-        "materials    %zu, lights %llu (%llu emitting faces of %llu materials, %zu point "
-        "lights), camera %s\n",
+        "materials    %zu, lights %llu (emitting faces: %llu, of materials: %llu; point "
+        "lights: %zu), camera %s\n",
         scene.materials.size(), ull(lights), ull(emitting_faces), ull(emitting_materials),
         scene.lights.size(), scene.camera ? "yes" : "no");
     std::printf("facing       faces whose front (counter-clockwise side) faces towards / "
@@ -173,7 +173,7 @@ void run_info(const InfoOptions& opt) {
     for (std::size_t m = 0; m < facing.size(); ++m) {
         const MaterialFacing& f = facing[m];
         if (f.faces == 0) continue;
-        std::printf("             %-20s %llu faces: %llu towards, %llu away, %llu "
+        std::printf("             %-20s faces %llu: %llu towards, %llu away, %llu "
                     "neither, %llu emitting\n",
                     scene.materials[m].name.c_str(), ull(f.faces), ull(f.towards),
                     ull(f.away), ull(f.neither), ull(f.lights));
