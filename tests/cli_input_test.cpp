@@ -75,7 +75,8 @@ class CliInput : public ::testing::Test {
     }
     // Runs radiosity in the test's folder.
     RunResult run_here(const std::string& args) {
-        return test::run_radiosity(args, m_dir.string());
+        return test::run_command("cd '" + m_dir.string() + "' && " +
+                                 test::radiosity_binary() + " " + args);
     }
     fs::path m_dir;
 };

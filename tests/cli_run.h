@@ -14,12 +14,10 @@ struct RunResult {
     std::string output;  ///< stdout and stderr together
 };
 
-/// Runs build/bin/radiosity with `args` (already shell-quoted where needed),
-/// in folder `dir` when it is not empty.
-inline RunResult run_radiosity(const std::string& args, const std::string& dir = {}) {
-    const std::string cd = dir.empty() ? std::string() : "cd '" + dir + "' && ";
+/// Runs build/bin/radiosity with `args` (already shell-quoted where needed).
+inline RunResult run_radiosity(const std::string& args) {
     const std::string cmd =
-        cd + "'" + LCTS_BINARY_DIR + "/bin/radiosity' " + args + " 2>&1";
+        std::string("'") + LCTS_BINARY_DIR + "/bin/radiosity' " + args + " 2>&1";
     RunResult r;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return r;
