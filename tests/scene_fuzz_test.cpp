@@ -46,9 +46,11 @@ std::string binary_pyramid_ply() {
     return out;
 }
 
-// Loads `bytes`; returns an empty string when the outcome is allowed (a
-// consistent scene or InputError), else a description of what went wrong.
-std::string check_load(Format format, const std::string& bytes) {
+// Loads `bytes` with `options`; returns an empty string when the outcome is
+// allowed (a consistent scene or InputError), else a description of what went
+// wrong.
+std::string check_load_with(Format format, const std::string& bytes,
+                            const LoadOptions& options) {
     std::istringstream in(bytes);
     try {
         if (format == Format::Mtl) {
@@ -61,13 +63,13 @@ std::string check_load(Format format, const std::string& bytes) {
         Scene s;
         switch (format) {
             case Format::Nff:
-                s = load_nff(in, "fuzz.nff");
+                s = load_nff(in, "fuzz.nff", options);
                 break;
             case Format::Obj:
-                s = load_obj(in, "fuzz.obj", test::source_dir() / "scenes");
+                s = load_obj(in, "fuzz.obj", test::source_dir() / "scenes", options);
                 break;
             case Format::Ply:
-                s = load_ply(in, "fuzz.ply");
+                s = load_ply(in, "fuzz.ply", options);
                 break;
             case Format::Mtl:
                 break;
@@ -87,6 +89,15 @@ std::string check_load(Format format, const std::string& bytes) {
     } catch (...) {
         return "unexpected non-standard exception";
     }
+}
+
+// check_load_with, strict and then tolerant; the first fault found.
+std::string check_load(Format format, const std::string& bytes) {
+    for (const bool repair : {false, true}) {
+        const std::string fault = check_load_with(format, bytes, LoadOptions{repair});
+        if (!fault.empty()) return (repair ? "tolerant: " : "strict: ") + fault;
+    }
+    return "";
 }
 
 // One random edit: overwrite, insert or delete a byte, or duplicate a chunk.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -83,6 +84,27 @@ TEST(SceneRepair, NonPlanarFaceIsCutIntoTrianglesOrRefused) {
     EXPECT_EQ(s.repairs.degenerate_faces, 0u);
     // The two triangles cover the quad: area close to 16 m².
     EXPECT_NEAR(total_area(s), 16.0, 1e-2);
+}
+
+TEST(SceneRepair, LargeNonPlanarFacesStayRefused) {
+    // A 300-gon zig-zagging 0.1 off its plane: too many vertices to cut.
+    std::string text;
+    for (int i = 0; i < 300; ++i) {
+        const double a = 2.0 * M_PI * i / 300.0;
+        text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) +
+                " " + (i % 2 ? "0.1" : "0") + "\n";
+    }
+    text += "f";
+    for (int i = 1; i <= 300; ++i) text += " " + std::to_string(i);
+    text += "\n";
+    try {
+        obj(text, kRepair);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), 301);
+        EXPECT_NE(std::string(e.what()).find("more than 256 vertices"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(SceneRepair, ZeroAreaFacesAreDroppedOrRefused) {

@@ -1,8 +1,8 @@
 // libFuzzer target for one scene reader, chosen at compile time by
-// LCTS_FUZZ_FORMAT (1 OBJ, 2 MTL, 3 NFF, 4 PLY). Every input must either load
-// into a consistent scene with finite geometry or throw lcts::InputError;
-// anything else (another exception, a crash, a sanitizer report, a hang)
-// aborts the run with the input saved.
+// LCTS_FUZZ_FORMAT (1 OBJ, 2 MTL, 3 NFF, 4 PLY), run strict and tolerant. In
+// either mode every input must load into a consistent scene with finite
+// geometry or throw lcts::InputError; anything else (another exception, a
+// crash, a sanitizer report, a hang) aborts the run with the input saved.
 
 #include <cstdint>
 #include <cstdio>
@@ -32,22 +32,22 @@ void check(const lcts::Scene& s) {
             report("non-finite material accepted");
 }
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+// One load of the input, strict or tolerant (LoadOptions::repair).
+void load_once(const std::string& text, const lcts::LoadOptions& options) {
+    std::istringstream in(text);
     try {
 #if LCTS_FUZZ_FORMAT == 1
         // `mtllib` names resolve in the MTL seed folder.
-        check(lcts::load_obj(in, "fuzz.obj", LCTS_FUZZ_MTL_DIR));
+        check(lcts::load_obj(in, "fuzz.obj", LCTS_FUZZ_MTL_DIR, options));
 #elif LCTS_FUZZ_FORMAT == 2
+        (void)options;
         lcts::Scene s;
         s.materials = lcts::load_mtl(in, "fuzz.mtl");
         check(s);
 #elif LCTS_FUZZ_FORMAT == 3
-        check(lcts::load_nff(in, "fuzz.nff"));
+        check(lcts::load_nff(in, "fuzz.nff", options));
 #elif LCTS_FUZZ_FORMAT == 4
-        check(lcts::load_ply(in, "fuzz.ply"));
+        check(lcts::load_ply(in, "fuzz.ply", options));
 #else
 #error "LCTS_FUZZ_FORMAT must be 1 (OBJ), 2 (MTL), 3 (NFF) or 4 (PLY)"
 #endif
@@ -57,5 +57,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::fprintf(stderr, "fuzz target: unexpected exception: %s\n", e.what());
         std::abort();
     }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    load_once(text, lcts::LoadOptions{false});
+    load_once(text, lcts::LoadOptions{true});
     return 0;
 }

@@ -28,8 +28,8 @@
 //
 // Tolerant loading (LoadOptions::repair): instead of refusing them, a
 // degenerate polygon (fewer than three distinct vertices or zero area) is
-// dropped, a non-planar one is cut into triangles by ear clipping in the
-// plane of its Newell normal, and of exactly coincident polygons the first is
+// dropped, a non-planar one (of at most 256 vertices) is cut into triangles
+// by ear clipping in the plane of its Newell normal, and of exactly coincident polygons the first is
 // kept. Each repair is counted in Scene::repairs (consecutive duplicate
 // vertices, merged in either mode, too). Everything else still throws.
 //

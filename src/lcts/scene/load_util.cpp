@@ -110,12 +110,17 @@ FaceOutcome clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
     for (const Vec3& v : verts)
         max_dist = std::max(max_dist, std::abs(unit.dot(v.cast<double>() - centroid)));
     if (max_dist <= 1e-3 * size) return FaceOutcome::Whole;
-    if (!options.repair)
+    const std::string not_planar = what + " is not planar (a vertex lies " +
+                                   std::to_string(max_dist) +
+                                   " from its plane, tolerance 1e-3 of its size " +
+                                   std::to_string(size) + ")";
+    if (!options.repair) throw InputError(file, line, not_planar);
+    // Ear clipping takes up to cubic time in the vertex count.
+    if (kept > kMaxRepairedVertices)
         throw InputError(file, line,
-                         what + " is not planar (a vertex lies " +
-                             std::to_string(max_dist) +
-                             " from its plane, tolerance 1e-3 of its size " +
-                             std::to_string(size) + ")");
+                         not_planar + "; with more than " +
+                             std::to_string(kMaxRepairedVertices) +
+                             " vertices it is not cut into triangles");
 
     // Cut by ear clipping in the coordinate plane most nearly parallel to the
     // polygon's; each triangle is planar by construction.

@@ -31,6 +31,10 @@ std::string read_all(std::istream& in, const std::string& name);
 /// The material given to primitives without one (0.75 grey, no emission).
 Material default_material();
 
+/// The most vertices of a non-planar face that a tolerant load cuts into
+/// triangles (ear clipping is up to cubic in the count).
+constexpr std::size_t kMaxRepairedVertices = 256;
+
 /// What clean_polygon made of a face.
 enum class FaceOutcome {
     Whole,      ///< keep the polygon as it is
@@ -47,7 +51,8 @@ enum class FaceOutcome {
 /// `what`). With it, a degenerate face is Dropped and a non-planar one is cut
 /// by ear clipping in the plane of its Newell normal into Triangles (index
 /// triples into `verts`; Dropped when no triangle has area), each counted in
-/// `repairs`; coordinates and normals still throw.
+/// `repairs`; coordinates, normals and non-planar faces of more than
+/// kMaxRepairedVertices vertices still throw.
 FaceOutcome clean_polygon(std::vector<Vec3>& verts, std::vector<Vec3>* normals,
                           const std::string& file, int line, const std::string& what,
                           const LoadOptions& options, LoadRepairs& repairs,
