@@ -3,6 +3,8 @@
 namespace lcts {
 namespace {
 
+constexpr std::size_t kMaxLights = 256;
+
 bool planar(const Geometry& g, std::uint32_t prim) {
     const PrimType t = g.type(prim);
     return t == PrimType::Triangle || t == PrimType::Polygon || t == PrimType::Patch;
@@ -38,6 +40,14 @@ std::vector<Facing> facing_lights(const Scene& scene) {
         Vec3d n, c;
         plane_of(g, p, n, c);
         lights.push_back(c);
+    }
+    // At most kMaxLights of them, evenly chosen, keep the test linear in the
+    // primitives.
+    if (lights.size() > kMaxLights) {
+        std::vector<Vec3d> some;
+        for (std::size_t i = 0; i < kMaxLights; ++i)
+            some.push_back(lights[i * lights.size() / kMaxLights]);
+        lights.swap(some);
     }
     const double tol = 1e-6 * static_cast<double>(g.bounds().extent().norm());
     std::vector<Facing> out(g.size(), Facing::Neither);

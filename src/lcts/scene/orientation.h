@@ -17,7 +17,8 @@ enum class Facing {
 };
 
 /// Per primitive, how it faces the scene's lights: the centroids of its
-/// emitting triangles and polygons and its point lights. A light is in front
+/// emitting triangles and polygons and its point lights (256 of them, evenly
+/// chosen in primitive order, when there are more). A light is in front
 /// (behind) when it lies more than 1e-6 of the scene's bounding-box diagonal
 /// on the normal's (the other) side of the plane.
 std::vector<Facing> facing_lights(const Scene& scene);
