@@ -378,14 +378,15 @@ f 2 3 7 6
     for (std::uint32_t p = 0; p < box.primitive_count(); ++p) {
         const std::string name = group(p);
         if (name == "floor" || name == "back_wall" || name == "red_wall" ||
-            name == "green_wall")
+            name == "green_wall") {
             EXPECT_EQ(g[p], Facing::Towards) << name;
-        else if (name == "ceiling")
+        } else if (name == "ceiling") {
             EXPECT_EQ(g[p], Facing::Neither) << name;
-        else if (name == "light")
+        } else if (name == "light") {
             EXPECT_EQ(g[p], Facing::Light) << name;
-        else if (g[p] == Facing::Away)
+        } else if (g[p] == Facing::Away) {
             EXPECT_TRUE(name == "short_block" || name == "tall_block") << name;
+        }
     }
 }
 
