@@ -374,9 +374,11 @@ std::map<std::string, std::string> folder(const fs::path& dir) {
     return files;
 }
 
-// Bad scenes given to `solve`: exit status 2, one message naming the file and
-// line, every existing output (.vtp, stats, picture) byte for byte as it was,
-// and no temporary left in the folder.
+// Bad scenes given to `solve --strict` (without it the coincident face and
+// the non-planar polygon are repaired: tests/cli_input_test.cpp): exit status
+// 2, one message naming the file and line, every existing output (.vtp,
+// stats, picture) byte for byte as it was, and no temporary left in the
+// folder.
 TEST_F(Cli, SolveBadInputLeavesEveryOutputAlone) {
     const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     write("white.mtl", "newmtl white\nKd 1 1 1\n");  // reflectance 1: refused by solve
@@ -407,7 +409,7 @@ TEST_F(Cli, SolveBadInputLeavesEveryOutputAlone) {
         const RunResult r =
             run("solve " + quote(scene) + " -o " + quote(dir() / "out.vtp") +
                 " --stats " + quote(dir() / "out.json") + " --image " +
-                quote(dir() / "out.png") + " --quiet");
+                quote(dir() / "out.png") + " --quiet --strict");
         EXPECT_EQ(r.status, 2) << r.output;
         EXPECT_NE(r.output.find(scene.string() + ":" + std::to_string(c.line) + ": "),
                   std::string::npos)

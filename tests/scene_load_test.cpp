@@ -675,7 +675,9 @@ TEST(PlyLoader, AnyValidFaceElementInEveryFormat) {
     }
 }
 
-TEST(PlyLoader, FacesWithoutColourShareTheDefaultMaterial) {
+// Faces with an incomplete colour (red and green only) take their vertices'
+// colour, here the same for all: one material.
+TEST(PlyLoader, FacesWithoutColourShareTheirVerticesColour) {
     const std::string text =
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
         "property float z\nproperty float red\nproperty float green\n"
@@ -686,7 +688,8 @@ TEST(PlyLoader, FacesWithoutColourShareTheDefaultMaterial) {
     const Scene s = ply(text);
     ASSERT_EQ(s.primitive_count(), 2u);
     ASSERT_EQ(s.materials.size(), 1u);
-    EXPECT_EQ(s.materials[0].name, "default");
+    EXPECT_EQ(s.materials[0].name, "ply-colour-0");
+    EXPECT_EQ(s.materials[0].reflectance, Vec3(1, 0, 0));
     EXPECT_EQ(s.prim_material[0], 0u);
     EXPECT_EQ(s.prim_material[1], 0u);
 }

@@ -145,7 +145,7 @@ std::vector<Material> load_mtl(std::istream& in, const std::string& name);
 /// - Elements may come in any order. `vertex` needs scalar properties x, y, z
 ///   (any numeric type); `face` needs one integer list `vertex_indices` (or
 ///   `vertex_index`). Every other property of these two (normals, texture
-///   coordinate lists, flags, vertex colours) and every other element is read
+///   coordinate lists, flags; colours as below) and every other element is read
 ///   over and dropped.
 /// - A face with scalar `red`, `green` and `blue` (uchar 0–255 or float/double
 ///   in [0, 1]) gets a material of that reflectance and colour, one per distinct

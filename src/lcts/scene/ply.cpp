@@ -1,9 +1,10 @@
 // PLY loader: one pass over the header and the body, ASCII or binary of either
 // byte order. Elements may come in any order and carry any properties; the
-// reader takes x, y, z from `vertex`, the vertex index list and an optional
-// colour from `face`, and steps over every other property and element. Faces
-// are resolved against the vertices once the whole body is read, and each
-// becomes one primitive (triangle or polygon).
+// reader takes x, y, z and an optional colour from `vertex`, the vertex index
+// list and an optional colour from `face`, and steps over every other
+// property and element. Faces are resolved against the vertices once the
+// whole body is read, and each becomes one primitive (triangle or polygon),
+// or several triangles when a tolerant load cuts a non-planar face.
 
 #include <algorithm>
 #include <array>
