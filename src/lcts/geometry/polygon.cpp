@@ -1,6 +1,7 @@
 #include "lcts/geometry/polygon.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 
 namespace lcts {
 
@@ -105,6 +106,111 @@ bool is_convex_primitive(const Geometry& geometry, std::uint32_t prim) {
         }
     }
     return false;
+}
+
+
+namespace {
+
+// Signed area of a planar loop about unit `normal`.
+double signed_area(std::span<const Vec3d> loop, const Vec3d& normal) {
+    Vec3d n = Vec3d::Zero();
+    for (std::size_t i = 0; i < loop.size(); ++i)
+        n += loop[i].cross(loop[(i + 1) % loop.size()]);
+    return 0.5 * n.dot(normal);
+}
+
+// True when no part of `loop` is wider than `tolerance`: area at most
+// tolerance × its longest edge.
+bool thin(std::span<const Vec3d> loop, const Vec3d& normal, double tolerance) {
+    if (loop.size() < 3) return true;
+    double longest = 0.0;
+    for (std::size_t i = 0; i < loop.size(); ++i)
+        longest = std::max(longest, (loop[(i + 1) % loop.size()] - loop[i]).norm());
+    return signed_area(loop, normal) <= tolerance * longest;
+}
+
+// The parts of convex `loop` on each side of the line through `a` with
+// in-plane unit normal `side` (inside: (x − a)·side > 0). Vertices within
+// `tolerance` of the line go to both parts.
+void split_by_line(std::span<const Vec3d> loop, const Vec3d& a, const Vec3d& side,
+                   double tolerance, std::vector<Vec3d>& in, std::vector<Vec3d>& out) {
+    in.clear();
+    out.clear();
+    const std::size_t n = loop.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3d& p = loop[i];
+        const Vec3d& q = loop[(i + 1) % n];
+        const double dp = (p - a).dot(side), dq = (q - a).dot(side);
+        if (dp >= -tolerance) in.push_back(p);
+        if (dp <= tolerance) out.push_back(p);
+        // A crossing strictly from one side to the other adds the crossing
+        // point to both parts.
+        if ((dp > tolerance && dq < -tolerance) || (dp < -tolerance && dq > tolerance)) {
+            const Vec3d x = p + (dp / (dp - dq)) * (q - p);
+            in.push_back(x);
+            out.push_back(x);
+        }
+    }
+}
+
+// Removes corners within `tolerance` of the line through their neighbours
+// (repeated and collinear vertices).
+void drop_flat_corners(std::vector<Vec3d>& loop, double tolerance) {
+    bool changed = true;
+    while (changed && loop.size() >= 3) {
+        changed = false;
+        const std::size_t n = loop.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3d& p = loop[(i + n - 1) % n];
+            const Vec3d& q = loop[(i + 1) % n];
+            const Vec3d d = q - p;
+            const double len = d.norm();
+            const double off = len > 0.0 ? d.cross(loop[i] - p).norm() / len
+                                         : (loop[i] - p).norm();
+            if (off <= tolerance) {
+                loop.erase(loop.begin() + static_cast<std::ptrdiff_t>(i));
+                changed = true;
+                break;
+            }
+        }
+    }
+}
+
+}  // namespace
+
+std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> poly,
+                                                        std::span<const Vec3d> cut,
+                                                        const Vec3d& normal,
+                                                        double tolerance) {
+    const std::vector<Vec3d> whole(poly.begin(), poly.end());
+    const std::size_t m = cut.size();
+    if (m < 3) return {whole};
+    // In-plane inward normals of the cut's edges.
+    std::vector<Vec3d> sides(m);
+    for (std::size_t i = 0; i < m; ++i) {
+        const Vec3d s = normal.cross(cut[(i + 1) % m] - cut[i]);
+        const double len = s.norm();
+        if (!(len > 0.0)) return {whole};
+        sides[i] = s / len;
+    }
+    // Nothing to remove unless poly overlaps the cut shrunk by the tolerance.
+    std::vector<Vec3d> rest = whole, in, out;
+    for (std::size_t i = 0; i < m && rest.size() >= 3; ++i) {
+        split_by_line(rest, cut[i] + tolerance * sides[i], sides[i], 0.0, in, out);
+        rest.swap(in);
+    }
+    if (rest.size() < 3 || !(signed_area(rest, normal) > 0.0)) return {whole};
+    // Peel the outside of each edge line off what is left.
+    std::vector<std::vector<Vec3d>> pieces;
+    rest = whole;
+    for (std::size_t i = 0; i < m; ++i) {
+        split_by_line(rest, cut[i], sides[i], tolerance, in, out);
+        drop_flat_corners(out, tolerance);
+        if (!thin(out, normal, tolerance)) pieces.push_back(out);
+        rest.swap(in);
+        if (thin(rest, normal, tolerance)) break;
+    }
+    return pieces;
 }
 
 }  // namespace lcts

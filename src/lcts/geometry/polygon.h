@@ -1,6 +1,7 @@
 #pragma once
 // Planar polygon helpers shared by the loaders, the solver's patches, the
-// Embree scene and the oracles: ear-clipping triangulation and convexity.
+// Embree scene and the oracles: ear-clipping triangulation, convexity and
+// convex polygon subtraction.
 
 #include <array>
 #include <cstdint>
@@ -23,6 +24,20 @@ std::vector<std::array<std::uint32_t, 3>> triangulate_polygon(std::span<const Ve
 /// |edge in| · |edge out| · |normal| (0: strictly; collinear corners pass).
 bool is_convex_polygon(std::span<const Vec3> verts, const Vec3d& normal,
                        double tolerance = 0.0);
+
+/// poly \ cut as convex pieces: `poly` and `cut` are convex planar loops in
+/// (about) the same plane, counter-clockwise about unit `normal`. `poly` is
+/// split along the lines of `cut`'s edges in order, each piece outside one
+/// edge line and inside the ones before it; the part inside every line (poly ∩
+/// cut) is dropped. Pieces are convex, counter-clockwise about `normal`, do not
+/// overlap, and tile poly \ cut. Vertices within `tolerance` (length) of a
+/// line count as on it, and pieces narrower than `tolerance` are omitted; when
+/// poly ∩ cut is that thin, the result is `poly` itself. Degenerate `cut`
+/// (fewer than 3 vertices) removes nothing.
+std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> poly,
+                                                        std::span<const Vec3d> cut,
+                                                        const Vec3d& normal,
+                                                        double tolerance);
 
 /// True for convex primitives (spheres, triangles, convex polygons and
 /// patches): termination-object candidates (§4.3.2 condition 2).

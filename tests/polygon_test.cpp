@@ -1,0 +1,152 @@
+// Convex polygon subtraction against brute force: random convex polygons and
+// cuts in a tilted plane, the pieces checked point by point (every point of
+// poly \ cut in exactly one piece, none of poly ∩ cut in any) and by area.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "lcts/geometry/polygon.h"
+
+namespace lcts {
+namespace {
+
+// A plane frame: origin, two unit axes, their normal.
+struct Frame {
+    Vec3d o, u, v, n;
+    Vec3d at(double x, double y) const { return o + x * u + y * v; }
+};
+
+Frame tilted_frame() {
+    const Vec3d u = Vec3d(1, 0.3, -0.2).normalized();
+    const Vec3d v = u.cross(Vec3d(0.1, 0.2, 1)).cross(u).normalized();
+    return {Vec3d(0.5, -2, 3), u, v, u.cross(v)};
+}
+
+// A random convex polygon: points on an ellipse at sorted random angles,
+// counter-clockwise about the frame's normal.
+std::vector<Vec3d> random_convex(const Frame& f, std::mt19937& rng, double cx, double cy,
+                                 double r) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const int n = 3 + static_cast<int>(rng() % 6);
+    std::vector<double> angle(n);
+    for (double& a : angle) a = 2 * std::numbers::pi * unit(rng);
+    std::sort(angle.begin(), angle.end());
+    const double rx = r * (0.5 + unit(rng)), ry = r * (0.5 + unit(rng));
+    std::vector<Vec3d> out;
+    for (double a : angle) out.push_back(f.at(cx + rx * std::cos(a), cy + ry * std::sin(a)));
+    return out;
+}
+
+// Strictly inside a convex loop counter-clockwise about n, by more than `margin`.
+bool inside(const std::vector<Vec3d>& loop, const Vec3d& n, const Vec3d& p,
+            double margin) {
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Vec3d e = loop[(i + 1) % loop.size()] - loop[i];
+        if (n.cross(e).normalized().dot(p - loop[i]) <= margin) return false;
+    }
+    return true;
+}
+
+double area(const std::vector<Vec3d>& loop, const Vec3d& n) {
+    Vec3d s = Vec3d::Zero();
+    for (std::size_t i = 0; i < loop.size(); ++i)
+        s += loop[i].cross(loop[(i + 1) % loop.size()]);
+    return 0.5 * s.dot(n);
+}
+
+// poly ∩ cut by Sutherland–Hodgman against each of the cut's edge lines.
+std::vector<Vec3d> intersect(std::vector<Vec3d> poly, const std::vector<Vec3d>& cut,
+                             const Vec3d& n) {
+    for (std::size_t i = 0; i < cut.size() && !poly.empty(); ++i) {
+        const Vec3d a = cut[i], side = n.cross(cut[(i + 1) % cut.size()] - a);
+        std::vector<Vec3d> kept;
+        for (std::size_t k = 0; k < poly.size(); ++k) {
+            const Vec3d p = poly[k], q = poly[(k + 1) % poly.size()];
+            const double dp = side.dot(p - a), dq = side.dot(q - a);
+            if (dp >= 0) kept.push_back(p);
+            if ((dp >= 0) != (dq >= 0)) kept.push_back(p + dp / (dp - dq) * (q - p));
+        }
+        poly = kept;
+    }
+    return poly;
+}
+
+TEST(Polygon, SubtractConvexMatchesPointClassification) {
+    const Frame f = tilted_frame();
+    const double tol = 1e-9;
+    for (std::uint32_t seed = 0; seed < 300; ++seed) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        const std::vector<Vec3d> poly = random_convex(f, rng, 0, 0, 1.0);
+        const std::vector<Vec3d> cut =
+            random_convex(f, rng, 2 * unit(rng) - 1, 2 * unit(rng) - 1, 0.6);
+        const auto pieces = subtract_convex_polygon(poly, cut, f.n, tol);
+        double sum = 0.0;
+        for (const auto& p : pieces) {
+            ASSERT_GE(p.size(), 3u) << "seed " << seed;
+            EXPECT_GT(area(p, f.n), 0.0) << "seed " << seed;
+            std::vector<Vec3> pf;
+            for (const Vec3d& x : p) pf.push_back(x.cast<float>());
+            EXPECT_TRUE(is_convex_polygon(pf, f.n, 1e-6)) << "seed " << seed;
+            sum += area(p, f.n);
+        }
+        // Points of poly: in no piece when inside the cut, else in exactly one
+        // (points within 1e-6 of any boundary are skipped).
+        for (int k = 0; k < 2000; ++k) {
+            const Vec3d x = f.at(4 * unit(rng) - 2, 4 * unit(rng) - 2);
+            if (!inside(poly, f.n, x, 1e-6)) continue;
+            const bool covered = inside(cut, f.n, x, 1e-6);
+            int hits = 0, near = 0;
+            for (const auto& p : pieces) {
+                hits += inside(p, f.n, x, 1e-6);
+                near += inside(p, f.n, x, -1e-6);
+            }
+            if (covered) {
+                EXPECT_EQ(hits, 0) << "seed " << seed;
+            } else if (!inside(cut, f.n, x, -1e-6)) {
+                EXPECT_EQ(near, 1) << "seed " << seed;
+            }
+        }
+        // Area: poly less poly ∩ cut.
+        const std::vector<Vec3d> common = intersect(poly, cut, f.n);
+        const double removed = common.size() >= 3 ? area(common, f.n) : 0.0;
+        EXPECT_NEAR(sum, area(poly, f.n) - removed, 1e-9) << "seed " << seed;
+    }
+}
+
+TEST(Polygon, SubtractConvexSpecialCases) {
+    const Frame f = tilted_frame();
+    auto square = [&](double x0, double y0, double x1, double y1) {
+        return std::vector<Vec3d>{f.at(x0, y0), f.at(x1, y0), f.at(x1, y1), f.at(x0, y1)};
+    };
+    const std::vector<Vec3d> floor = square(0, 0, 4, 3);
+    // A hole in the middle: four pieces, the floor's area less the hole's.
+    const auto holed = subtract_convex_polygon(floor, square(1, 1, 2, 2), f.n, 1e-9);
+    ASSERT_EQ(holed.size(), 4u);
+    double sum = 0.0;
+    for (const auto& p : holed) sum += area(p, f.n);
+    EXPECT_NEAR(sum, 12.0 - 1.0, 1e-9);
+    // Disjoint, touching along an edge, or overlapping by less than the
+    // tolerance: the polygon itself, unchanged.
+    for (const auto& cut : {square(5, 0, 6, 1), square(4, 0, 5, 1), square(3.9999999, 0, 5, 1)}) {
+        const auto same = subtract_convex_polygon(floor, cut, f.n, 1e-6);
+        ASSERT_EQ(same.size(), 1u);
+        EXPECT_EQ(same[0], floor);
+    }
+    // Covered entirely: nothing left.
+    EXPECT_TRUE(subtract_convex_polygon(floor, square(-1, -1, 5, 4), f.n, 1e-9).empty());
+    // A cut along the floor's edge: a notch, one piece fewer than a hole, and
+    // no sliver along the shared edge.
+    const auto notched = subtract_convex_polygon(floor, square(1, 0, 2, 1), f.n, 1e-9);
+    EXPECT_EQ(notched.size(), 3u);
+    sum = 0.0;
+    for (const auto& p : notched) sum += area(p, f.n);
+    EXPECT_NEAR(sum, 11.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace lcts
