@@ -1,10 +1,13 @@
 #include "radiosity/patches.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <string>
 
 #include "lcts/geometry/polygon.h"
 #include "lcts/scene/error.h"
+#include "radiosity/footprints.h"
 
 namespace radiosity {
 namespace {
@@ -50,11 +53,58 @@ void add_piece(std::vector<InputPatch>& out, const InputPatch& proto,
     out.push_back(p);
 }
 
+// A convex loop as patches: kept when a triangle or quad, else a strip of
+// quads taken from both ends of the loop (plus a triangle for odd n).
+void add_convex(std::vector<InputPatch>& out, const InputPatch& proto,
+                std::span<const Vec3> v) {
+    const std::size_t n = v.size();
+    if (n < 3) return;
+    if (n == 3) {
+        add_piece(out, proto, {v[0], v[1], v[2]});
+        return;
+    }
+    std::size_t l = 0, r = n - 1;
+    while (r - l >= 3) {
+        add_piece(out, proto, {v[l], v[l + 1], v[r - 1], v[r]});
+        ++l;
+        --r;
+    }
+    if (r - l == 2) add_piece(out, proto, {v[l], v[l + 1], v[r]});
+}
+
+// Convex cuts of the footprints resting on `prim`: each footprint itself when
+// convex, else its ear-clipped triangles.
+std::vector<std::vector<Vec3d>> footprint_cuts(const lcts::Geometry& g,
+                                               std::uint32_t prim, const Vec3d& normal,
+                                               int axis_u, int axis_v, double tolerance) {
+    std::vector<std::vector<Vec3d>> cuts;
+    for (const std::vector<Vec3>& f : resting_footprints(g, prim, tolerance)) {
+        if (lcts::is_convex_polygon(f, normal, 1e-9)) {
+            cuts.emplace_back();
+            for (const Vec3& v : f) cuts.back().push_back(v.cast<double>());
+            continue;
+        }
+        for (const auto& t : lcts::triangulate_polygon(f, axis_u, axis_v))
+            cuts.push_back({f[t[0]].cast<double>(), f[t[1]].cast<double>(),
+                            f[t[2]].cast<double>()});
+    }
+    return cuts;
+}
+
+// The two coordinate axes most nearly spanning the plane of unit `normal`.
+std::pair<int, int> plane_axes(const Vec3d& normal) {
+    int drop = 0;
+    normal.cwiseAbs().maxCoeff(&drop);
+    return {(drop + 1) % 3, (drop + 2) % 3};
+}
+
 }  // namespace
 
 std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
     std::vector<InputPatch> out;
     const lcts::Geometry& g = scene.geometry;
+    const double tolerance =
+        1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
     for (std::uint32_t prim = 0; prim < g.size(); ++prim) {
         const lcts::PrimType type = g.type(prim);
         if (type == lcts::PrimType::Sphere || type == lcts::PrimType::Cone) continue;
@@ -65,29 +115,49 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
         const lcts::Material& m = scene.materials[proto.material];
         proto.reflectance = m.reflectance;
         proto.emission = m.emission;
+        // Convex pieces of the primitive.
+        std::vector<std::vector<Vec3>> pieces;
+        std::vector<Vec3> loop;
         if (type == lcts::PrimType::Triangle) {
             const lcts::Triangle& t = g.triangle(prim);
-            add_piece(out, proto, {t.v0, t.v0 + t.e1, t.v0 + t.e2});
+            loop = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
+        } else {
+            const std::span<const Vec3> v = g.polygon_vertices(prim);
+            loop.assign(v.begin(), v.end());
+        }
+        const Vec3d normal = lcts::newell_normal(loop).normalized();
+        const auto [axis_u, axis_v] = plane_axes(normal);
+        if (loop.size() == 3 || lcts::is_convex_polygon(loop, normal, 1e-9)) {
+            pieces.push_back(loop);
+        } else {
+            for (const auto& t : lcts::triangulate_polygon(loop, axis_u, axis_v))
+                pieces.push_back({loop[t[0]], loop[t[1]], loop[t[2]]});
+        }
+        // Remove what solids resting on the primitive cover: no light reaches
+        // it and none leaves it.
+        const std::vector<std::vector<Vec3d>> cuts =
+            footprint_cuts(g, prim, normal, axis_u, axis_v, tolerance);
+        if (cuts.empty()) {
+            for (const std::vector<Vec3>& p : pieces) add_convex(out, proto, p);
             continue;
         }
-        const std::span<const Vec3> v = g.polygon_vertices(prim);
-        const std::size_t n = v.size();
-        const Vec3d normal = lcts::newell_normal(v);
-        if (n == 3) {
-            add_piece(out, proto, {v[0], v[1], v[2]});
-        } else if (lcts::is_convex_polygon(v, normal, 1e-9)) {
-            // Strip of quads taken from both ends of the loop (convex pieces).
-            std::size_t l = 0, r = n - 1;
-            while (r - l >= 3) {
-                add_piece(out, proto, {v[l], v[l + 1], v[r - 1], v[r]});
-                ++l;
-                --r;
-            }
-            if (r - l == 2) add_piece(out, proto, {v[l], v[l + 1], v[r]});
-        } else {
-            const lcts::Polygon& poly = g.polygon(prim);
-            for (const auto& t : lcts::triangulate_polygon(v, poly.axis_u, poly.axis_v))
-                add_piece(out, proto, {v[t[0]], v[t[1]], v[t[2]]});
+        std::vector<std::vector<Vec3d>> open;
+        for (const std::vector<Vec3>& p : pieces) {
+            open.emplace_back();
+            for (const Vec3& v : p) open.back().push_back(v.cast<double>());
+        }
+        for (const std::vector<Vec3d>& cut : cuts) {
+            std::vector<std::vector<Vec3d>> next;
+            for (const std::vector<Vec3d>& p : open)
+                for (std::vector<Vec3d>& q :
+                     lcts::subtract_convex_polygon(p, cut, normal, tolerance))
+                    next.push_back(std::move(q));
+            open.swap(next);
+        }
+        for (const std::vector<Vec3d>& p : open) {
+            std::vector<Vec3> v;
+            for (const Vec3d& x : p) v.push_back(x.cast<float>());
+            add_convex(out, proto, v);
         }
     }
     return out;
