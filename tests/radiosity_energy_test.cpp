@@ -1,17 +1,28 @@
 // Energy against physics, not against its own definitions: the solver's
-// absorbed and escaped power compared with closed forms for an open scene,
-// and a closed scene with a floating occluder that must keep its light.
+// absorbed and escaped power compared with closed forms for an open scene;
+// closed scenes (a floating occluder, rooms with boxes standing on the floor)
+// that must keep their light; a furnace whose exact radiosity is known. The
+// escaped power is measured on its own (power leaving the leaves minus what
+// the links deliver), not as emitted − absorbed.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "lcts/scene/load.h"
 #include "radiosity/solver.h"
 #include "radiosity_test_util.h"
+#include "scenes/room/room.h"
 
 namespace radiosity {
 namespace {
 
 using lcts::Vec3;
+using lcts::Vec3d;
 using test::SceneBuilder;
 
 // Two black, directly opposed unit squares one apart, the lower one emitting
@@ -37,9 +48,9 @@ TEST(Energy, OpenScenePowerMatchesTheClosedForm) {
 }
 
 // A closed box with a floating box inside (touching nothing): all emitted
-// power is absorbed. The bound is what the solver keeps today; removing the
-// remaining loss (area-averaged transport, the form-factor estimate) is the
-// solver's own work and tightens it.
+// power is absorbed. Measured: 0.11 % gained; what remains is the links' own
+// error (area-averaged source radiosity, the form-factor and visibility
+// estimates; docs/design-notes.md, "Energy").
 TEST(Energy, ClosedBoxWithAFloatingOccluderKeepsItsLight) {
     SceneBuilder sb;
     const auto wall = sb.material(Vec3(0.6f, 0.5f, 0.4f), Vec3::Zero());
@@ -61,12 +72,156 @@ TEST(Energy, ClosedBoxWithAFloatingOccluderKeepsItsLight) {
     p.eps = 1e-4;
     const Solution sol = solve(sb.scene, p);
     const SolveStats& st = sol.stats;
-    EXPECT_LT(std::abs(st.escaped), 0.01 * st.emitted)
+    EXPECT_LT(std::abs(st.escaped), 0.003 * st.emitted)
         << "escaped " << st.escaped << " of " << st.emitted;
-    EXPECT_GT(st.absorbed, 0.99 * st.emitted);
+    EXPECT_GT(st.absorbed, 0.997 * st.emitted);
     // Every surface, the occluder's underside included, receives light.
     for (std::uint32_t i = 0; i < sol.patches.size(); ++i)
         EXPECT_GT(sol.elements[i].radiosity.maxCoeff(), 0.0f) << "patch " << i;
+}
+
+// `radiosity scene room` with its light set into the ceiling: the generator
+// hangs a one-sided light 1 cm below the ceiling, whose back takes the light
+// the ceiling above it reflects (no surface, so lost by the scene, not by
+// the solver). Here the ceiling is cut into a 3 × 3 grid around the light's
+// rectangle and the light is its centre cell, facing down: a closed room.
+lcts::Scene closed_room(int boxes, std::uint32_t seed) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("lcts_energy_test_" +
+                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+    std::filesystem::create_directories(dir);
+    const auto path = dir / ("room" + std::to_string(boxes) + "_" +
+                             std::to_string(seed) + ".obj");
+    lcts::scenes::write_room({boxes, seed}, path);
+    const lcts::Scene room = lcts::load_scene(path);
+    SceneBuilder sb;
+    sb.scene.materials = room.materials;
+    const lcts::Geometry& g = room.geometry;
+    std::uint32_t light = lcts::kNoPrimitive, ceiling = 1;  // the generator's order
+    for (std::uint32_t p = 0; p < g.size(); ++p)
+        if (room.material_of(p).emission.maxCoeff() > 0.0f) light = p;
+    EXPECT_NE(light, lcts::kNoPrimitive);
+    for (std::uint32_t p = 0; p < g.size(); ++p) {
+        if (p == light || p == ceiling) continue;
+        const std::span<const Vec3> v = g.polygon_vertices(p);
+        sb.scene.geometry.add_polygon(std::vector<Vec3>(v.begin(), v.end()));
+        sb.scene.prim_material.push_back(room.prim_material[p]);
+        sb.scene.prim_line.push_back(room.prim_line[p]);
+    }
+    const lcts::Aabb lit = g.bounds(light), all = g.bounds();
+    const float y = all.hi.y();
+    const float xs[4] = {all.lo.x(), lit.lo.x(), lit.hi.x(), all.hi.x()};
+    const float zs[4] = {all.lo.z(), lit.lo.z(), lit.hi.z(), all.hi.z()};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            sb.quad({xs[i], y, zs[j]}, {xs[i + 1], y, zs[j]}, {xs[i + 1], y, zs[j + 1]},
+                    {xs[i], y, zs[j + 1]},
+                    i == 1 && j == 1 ? room.prim_material[light]
+                                     : room.prim_material[ceiling]);
+    return std::move(sb.scene);
+}
+
+// Closed rooms with boxes standing on the floor keep their light: the floor
+// under each box is cut away (make_patches), so no floor element reflects
+// over a part no light reaches or leaves. Before the cut: 0.23 % lost with one
+// box, 0.80 % with three, 2.1 % with ten at eps 1e-4; the empty room 0.05 %.
+// What remains is the links' own error (see docs/design-notes.md, "Energy").
+TEST(Energy, ClosedRoomsWithBoxesOnTheFloorKeepTheirLight) {
+    struct Case {
+        int boxes;
+        double bound;  ///< escaped / emitted
+    };
+    for (const Case c : {Case{0, 1e-3}, Case{1, 1.5e-3}, Case{3, 2.5e-3}}) {
+        const lcts::Scene scene = closed_room(c.boxes, 1);
+        SolverParams p;
+        p.eps = 1e-4;
+        const Solution sol = solve(scene, p);
+        const SolveStats& st = sol.stats;
+        EXPECT_LT(std::abs(st.escaped), c.bound * st.emitted)
+            << c.boxes << " boxes: escaped " << st.escaped << " of " << st.emitted;
+        // Conservation: what is not absorbed has escaped.
+        EXPECT_NEAR(st.emitted - st.absorbed, st.escaped, 1e-4 * st.emitted);
+        for (std::uint32_t i = 0; i < sol.patches.size(); ++i)
+            EXPECT_GT(sol.elements[i].radiosity.minCoeff(), 0.0f)
+                << c.boxes << " boxes: patch " << i << " receives no light";
+    }
+}
+
+// Sixty objects (45 boxes, 15 shelf units: 640 polygons) in a closed room:
+// 7.5 % of the emitted power was lost at eps 1e-3 before the floor under the
+// boxes was cut away; the bound is what a coarse solve keeps now.
+TEST(Energy, ClosedRoomOfSixtyBoxesKeepsItsLight) {
+    const lcts::Scene scene = closed_room(60, 1);
+    SolverParams p;
+    p.eps = 1e-2;
+    const Solution sol = solve(scene, p);
+    const SolveStats& st = sol.stats;
+    EXPECT_LT(std::abs(st.escaped), 0.02 * st.emitted)
+        << "escaped " << st.escaped << " of " << st.emitted;
+}
+
+// A furnace with occluders: a closed box whose every surface, two boxes
+// standing on the floor and one floating box included, emits E and reflects
+// ρ. The exact radiosity is E / (1 − ρ) everywhere, whatever the occluders.
+// Measured (relative to it, area-weighted over the leaves): BF refinement
+// alone (the defaults, eps 1e-4) +0.17 % mean, 4.3 % RMS, 49 % at worst: a
+// leaf in a corner of the room inherits its ancestors' area-averaged
+// transport from the whole room and adds its own links to the walls beside
+// it (ΣF = 1.49 against an exact 1.03); with receiver_variation 2e-2 −0.09 %
+// mean, 1.1 % RMS, 9.1 % at worst.
+struct FurnaceError {
+    double mean = 0.0, rms = 0.0, worst = 0.0;
+};
+
+FurnaceError furnace_with_occluders(const SolverParams& p) {
+    SceneBuilder sb;
+    const Vec3 rho(0.5f, 0.7f, 0.3f), e(1.0f, 1.0f, 1.0f);
+    const auto m = sb.material(rho, e);
+    sb.box_inward(Vec3::Zero(), Vec3(2, 2, 2), m);
+    auto outward_box = [&](const Vec3& lo, const Vec3& hi, bool bottom) {
+        const float a = lo.x(), b = hi.x(), y0 = lo.y(), y1 = hi.y(), c = lo.z(),
+                    d = hi.z();
+        sb.quad({a, y0, c}, {a, y0, d}, {a, y1, d}, {a, y1, c}, m);  // −x
+        sb.quad({b, y0, c}, {b, y1, c}, {b, y1, d}, {b, y0, d}, m);  // +x
+        sb.quad({a, y1, c}, {a, y1, d}, {b, y1, d}, {b, y1, c}, m);  // +y
+        sb.quad({a, y0, c}, {a, y1, c}, {b, y1, c}, {b, y0, c}, m);  // −z
+        sb.quad({a, y0, d}, {b, y0, d}, {b, y1, d}, {a, y1, d}, m);  // +z
+        if (bottom) sb.quad({a, y0, c}, {b, y0, c}, {b, y0, d}, {a, y0, d}, m);  // −y
+    };
+    outward_box({0.3f, 0.0f, 0.3f}, {0.9f, 0.7f, 0.8f}, false);  // standing
+    outward_box({1.2f, 0.0f, 1.1f}, {1.7f, 1.3f, 1.6f}, false);  // standing
+    outward_box({0.5f, 1.2f, 0.9f}, {1.0f, 1.5f, 1.3f}, true);   // floating
+    const Solution sol = solve(sb.scene, p);
+    const Vec3d exact = e.cwiseQuotient(Vec3::Ones() - rho).cast<double>();
+    FurnaceError err;
+    double area = 0.0;
+    for (std::uint32_t id : sol.leaves()) {
+        const Element& el = sol.elements[id];
+        const Vec3d rel = (el.radiosity.cast<double>() - exact).cwiseQuotient(exact);
+        err.worst = std::max(err.worst, rel.cwiseAbs().maxCoeff());
+        err.mean += el.area * rel.mean();
+        err.rms += el.area * rel.squaredNorm() / 3.0;
+        area += el.area;
+    }
+    err.mean /= area;
+    err.rms = std::sqrt(err.rms / area);
+    std::printf("furnace: %zu leaves, mean %+.3f %%, RMS %.3f %%, worst leaf %.2f %%\n",
+                sol.stats.leaves, 100 * err.mean, 100 * err.rms, 100 * err.worst);
+    return err;
+}
+
+TEST(Energy, FurnaceWithOccludersIsUniform) {
+    SolverParams p;
+    p.eps = 1e-4;
+    const FurnaceError bf = furnace_with_occluders(p);
+    EXPECT_LT(std::abs(bf.mean), 3e-3);
+    EXPECT_LT(bf.rms, 0.05);
+    EXPECT_LT(bf.worst, 0.55);
+    p.receiver_variation = 2e-2;
+    const FurnaceError varied = furnace_with_occluders(p);
+    EXPECT_LT(std::abs(varied.mean), 2e-3);
+    EXPECT_LT(varied.rms, 0.015);
+    EXPECT_LT(varied.worst, 0.12);
 }
 
 }  // namespace

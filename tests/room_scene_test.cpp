@@ -175,10 +175,13 @@ TEST(RoomScene, FacesPointIntoFreeSpaceAndSolidsAreClosed) {
 
 // A closed room keeps its light: every patch (walls, floor, ceiling, every box
 // face) receives some, and little of the emitted power is lost. Measured with
-// these settings: 3.7% lost for 8 objects, seed 7 (4.4% for 40 objects, seed 7,
-// at eps 1e-4); the loss is the contact between boxes and the floor, which
-// the solver does not yet treat. The rooms with outward walls and open shelf
-// boards lost 88% here (73% for 40 objects).
+// these settings: 2.3 % lost for 8 objects, seed 7 (3.7 % before the floor
+// under the objects was cut away). Most of what remains is the scene's: the
+// one-sided light hangs 1 cm below the ceiling, and what the ceiling above it
+// reflects reaches the light's back, which is no surface (the same room with
+// the light set into the ceiling: tests/radiosity_energy_test.cpp); the rest
+// is the coarse eps. The rooms with outward walls and open shelf boards lost
+// 88% here (73% for 40 objects).
 TEST(RoomScene, ClosedRoomIsLitAndKeepsItsLight) {
     const auto dir = temp_dir();
     scenes::write_room({8, 7}, dir / "lit.obj");
@@ -186,14 +189,19 @@ TEST(RoomScene, ClosedRoomIsLitAndKeepsItsLight) {
     radiosity::SolverParams params;
     params.eps = 1e-3;
     const radiosity::Solution sol = radiosity::solve(scene, params);
-    ASSERT_EQ(sol.patches.size(), scene.primitive_count());
+    // Every primitive has patches (the floor is cut around the objects
+    // standing on it), and every patch receives light.
+    std::vector<int> patches_of(scene.primitive_count(), 0);
+    for (const radiosity::InputPatch& p : sol.patches) ++patches_of[p.prim];
+    for (std::uint32_t q = 0; q < scene.primitive_count(); ++q)
+        EXPECT_GT(patches_of[q], 0) << "primitive " << q << " has no patch";
     for (std::uint32_t p = 0; p < sol.patches.size(); ++p)
         EXPECT_GT(sol.elements[p].radiosity.minCoeff(), 0.0f)
             << "patch " << p << " (line " << scene.prim_line[sol.patches[p].prim]
             << ") receives no light";
     const radiosity::SolveStats& st = sol.stats;
     ASSERT_GT(st.emitted, 0.0);
-    EXPECT_LT(st.escaped, 0.1 * st.emitted)
+    EXPECT_LT(st.escaped, 0.03 * st.emitted)
         << "emitted " << st.emitted << ", escaped " << st.escaped;
 }
 
