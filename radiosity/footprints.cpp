@@ -1,6 +1,8 @@
 #include "radiosity/footprints.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace radiosity {
 namespace {
@@ -25,65 +27,117 @@ std::vector<Vec3> loop_of(const lcts::Geometry& g, std::uint32_t prim) {
     }
 }
 
-struct Edge {
-    Vec3 a, b;  // the covered side on the left, about the plane's normal
-    bool used = false;
-};
-
 }  // namespace
 
-std::vector<std::vector<Vec3>> resting_footprints(const lcts::Geometry& g,
-                                                  std::uint32_t prim, double tolerance) {
-    const std::vector<Vec3> base = loop_of(g, prim);
-    std::vector<std::vector<Vec3>> loops;
-    if (base.size() < 3) return loops;
-    const Vec3d n = lcts::newell_normal(base).normalized();
-    const Vec3d origin = base[0].cast<double>();
-    auto height = [&](const Vec3& v) { return n.dot(v.cast<double>() - origin); };
-
-    // Bottom edges of the faces standing on the plane.
-    std::vector<Edge> edges;
+FootprintFinder::FootprintFinder(const lcts::Geometry& g, double tolerance)
+    : m_geometry(g), m_tolerance(tolerance), m_box(g.bounds()), m_stamp(g.size(), 0) {
+    // About eight primitives per cell.
+    m_cells = std::clamp(static_cast<int>(std::cbrt(g.size() / 8.0)), 1, 64);
+    m_grid.resize(static_cast<std::size_t>(m_cells) * m_cells * m_cells);
+    const Vec3d lo = m_box.lo.cast<double>();
+    const Vec3d size = (m_box.hi - m_box.lo).cast<double>().cwiseMax(1e-30);
+    auto cell = [&](double x, int k) {
+        const int c = static_cast<int>((x - lo[k]) / size[k] * m_cells);
+        return std::clamp(c, 0, m_cells - 1);
+    };
     for (std::uint32_t q = 0; q < g.size(); ++q) {
-        if (q == prim) continue;
-        const lcts::Aabb box = g.bounds(q);
-        // Its bounds must reach the plane and its front.
-        const Vec3d lo = box.lo.cast<double>(), hi = box.hi.cast<double>();
-        Vec3d low, high;
-        for (int k = 0; k < 3; ++k) {
-            low[k] = n[k] >= 0.0 ? lo[k] : hi[k];
-            high[k] = n[k] >= 0.0 ? hi[k] : lo[k];
-        }
-        if (n.dot(low - origin) > tolerance || n.dot(high - origin) <= tolerance)
-            continue;
-        const std::vector<Vec3> v = loop_of(g, q);
-        if (v.size() < 3) continue;
-        const std::size_t m = v.size();
-        bool behind = false, in_front = false;
-        for (const Vec3& p : v) {
-            const double h = height(p);
-            behind |= h < -tolerance;
-            in_front |= h > tolerance;
-        }
-        if (behind || !in_front) continue;
-        const Vec3d nq = lcts::newell_normal(v);
-        for (std::size_t i = 0; i < m; ++i) {
-            const Vec3& a = v[i];
-            const Vec3& b = v[(i + 1) % m];
-            if (std::abs(height(a)) > tolerance || std::abs(height(b)) > tolerance)
-                continue;
-            // Left of a→b about n is n × (b − a); the face hides its back.
-            const Vec3d left = n.cross((b - a).cast<double>());
-            if (left.dot(nq) < 0.0)
-                edges.push_back({a, b});
-            else
-                edges.push_back({b, a});
-        }
+        const lcts::PrimType t = g.type(q);
+        if (t == lcts::PrimType::Sphere || t == lcts::PrimType::Cone) continue;
+        const lcts::Aabb b = g.bounds(q);
+        for (int i = cell(b.lo.x(), 0); i <= cell(b.hi.x(), 0); ++i)
+            for (int j = cell(b.lo.y(), 1); j <= cell(b.hi.y(), 1); ++j)
+                for (int k = cell(b.lo.z(), 2); k <= cell(b.hi.z(), 2); ++k)
+                    m_grid[(static_cast<std::size_t>(i) * m_cells + j) * m_cells + k]
+                        .push_back(q);
     }
+}
+
+void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
+                              std::vector<Edge>& edges) {
+    const lcts::Geometry& g = m_geometry;
+    const double tolerance = m_tolerance;
+    auto height = [&](const Vec3& v) {
+        return plane.normal.dot(v.cast<double>() - plane.origin);
+    };
+    const Vec3d lo = m_box.lo.cast<double>();
+    const Vec3d size = (m_box.hi - m_box.lo).cast<double>().cwiseMax(1e-30);
+    auto cell = [&](double x, int k) {
+        const int c = static_cast<int>((x - lo[k]) / size[k] * m_cells);
+        return std::clamp(c, 0, m_cells - 1);
+    };
+    for (int i = cell(box.lo.x(), 0); i <= cell(box.hi.x(), 0); ++i)
+        for (int j = cell(box.lo.y(), 1); j <= cell(box.hi.y(), 1); ++j)
+            for (int k = cell(box.lo.z(), 2); k <= cell(box.hi.z(), 2); ++k)
+                for (std::uint32_t q :
+                     m_grid[(static_cast<std::size_t>(i) * m_cells + j) * m_cells + k]) {
+                    if (m_stamp[q] == m_query || q == plane.prim) continue;
+                    m_stamp[q] = m_query;
+                    // Its bounds must reach the plane and its front.
+                    const lcts::Aabb b = g.bounds(q);
+                    const Vec3d blo = b.lo.cast<double>(), bhi = b.hi.cast<double>();
+                    Vec3d low, high;
+                    for (int c = 0; c < 3; ++c) {
+                        low[c] = plane.normal[c] >= 0.0 ? blo[c] : bhi[c];
+                        high[c] = plane.normal[c] >= 0.0 ? bhi[c] : blo[c];
+                    }
+                    if (plane.normal.dot(low - plane.origin) > tolerance ||
+                        plane.normal.dot(high - plane.origin) <= tolerance)
+                        continue;
+                    const std::vector<Vec3> v = loop_of(g, q);
+                    if (v.size() < 3) continue;
+                    bool behind = false, in_front = false;
+                    for (const Vec3& p : v) {
+                        const double h = height(p);
+                        behind |= h < -tolerance;
+                        in_front |= h > tolerance;
+                    }
+                    if (behind || !in_front) continue;
+                    // Its bottom edges, the covered side on the left.
+                    const Vec3d nq = lcts::newell_normal(v);
+                    for (std::size_t e = 0; e < v.size(); ++e) {
+                        const Vec3& a = v[e];
+                        const Vec3& c = v[(e + 1) % v.size()];
+                        if (std::abs(height(a)) > tolerance ||
+                            std::abs(height(c)) > tolerance)
+                            continue;
+                        // Left of a→c about n is n × (c − a); the face hides its back.
+                        const Vec3d left = plane.normal.cross((c - a).cast<double>());
+                        if (left.dot(nq) < 0.0)
+                            edges.push_back({a, c, q});
+                        else
+                            edges.push_back({c, a, q});
+                    }
+                }
+}
+
+std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
+    const std::vector<Vec3> base = loop_of(m_geometry, prim);
+    if (base.size() < 3) return {};
+    std::vector<std::pair<std::uint32_t, std::vector<Vec3>>> loops;
+    const Plane plane{lcts::newell_normal(base).normalized(), base[0].cast<double>(), prim};
+    const Vec3 pad = Vec3::Constant(static_cast<float>(m_tolerance));
+    auto around = [&](const lcts::Aabb& b) {
+        lcts::Aabb out = b;
+        out.lo -= pad;
+        out.hi += pad;
+        return out;
+    };
+
+    // Bottom edges of faces standing on the plane within the primitive's
+    // bounds; chains follow their ends beyond them.
+    ++m_query;
+    std::vector<Edge> edges;
+    collect(around(m_geometry.bounds(prim)), plane, edges);
 
     // Chain the edges into closed loops, end to start.
-    const double tol2 = tolerance * tolerance;
+    const double tol2 = m_tolerance * m_tolerance;
     auto meets = [&](const Vec3& p, const Vec3& q) {
         return (p - q).cast<double>().squaredNorm() <= tol2;
+    };
+    auto continuation = [&](const Vec3& end) {
+        for (std::size_t k = 0; k < edges.size(); ++k)
+            if (!edges[k].used && meets(edges[k].a, end)) return k;
+        return edges.size();
     };
     for (std::size_t s = 0; s < edges.size(); ++s) {
         if (edges[s].used) continue;
@@ -91,14 +145,18 @@ std::vector<std::vector<Vec3>> resting_footprints(const lcts::Geometry& g,
         std::vector<std::size_t> chain{s};
         bool closed = false;
         while (!closed) {
-            const Vec3& end = edges[chain.back()].b;
+            const Vec3 end = edges[chain.back()].b;
             if (chain.size() > 2 && meets(end, edges[s].a)) {
                 closed = true;
                 break;
             }
-            std::size_t next = edges.size();
-            for (std::size_t k = 0; k < edges.size() && next == edges.size(); ++k)
-                if (!edges[k].used && meets(edges[k].a, end)) next = k;
+            std::size_t next = continuation(end);
+            if (next == edges.size()) {
+                lcts::Aabb at;
+                at.extend(end);
+                collect(around(at), plane, edges);
+                next = continuation(end);
+            }
             if (next == edges.size()) break;
             edges[next].used = true;
             chain.push_back(next);
@@ -106,14 +164,22 @@ std::vector<std::vector<Vec3>> resting_footprints(const lcts::Geometry& g,
         if (!closed) continue;
         std::vector<Vec3> loop;
         Vec3d twice_area = Vec3d::Zero();
-        for (std::size_t k : chain) loop.push_back(edges[k].a);
+        std::uint32_t least = edges[s].prim;
+        for (std::size_t k : chain) {
+            loop.push_back(edges[k].a);
+            least = std::min(least, edges[k].prim);
+        }
         for (std::size_t k = 0; k < loop.size(); ++k)
             twice_area += loop[k].cast<double>().cross(
                 loop[(k + 1) % loop.size()].cast<double>());
         // Counter-clockwise: covered inside. Clockwise: free space inside.
-        if (twice_area.dot(n) > 0.0) loops.push_back(std::move(loop));
+        if (twice_area.dot(plane.normal) > 0.0) loops.emplace_back(least, std::move(loop));
     }
-    return loops;
+    std::sort(loops.begin(), loops.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<std::vector<Vec3>> out;
+    for (auto& l : loops) out.push_back(std::move(l.second));
+    return out;
 }
 
 }  // namespace radiosity

@@ -9,16 +9,52 @@
 
 namespace radiosity {
 
-/// The regions of the plane of planar primitive `prim` (its front side) that
-/// solids resting on it cover: closed loops, counter-clockwise about the
-/// plane's normal, each chained from the bottom edges of faces that stand on
-/// the plane (an edge within `tolerance` of it, every other vertex in front)
-/// and enclosing the side those faces turn their backs to. Chains that do not
-/// close and loops around the free side (the walls of a room around its floor)
-/// are no footprints. Only triangles and polygons count; spheres and cones
-/// never rest. Empty for a non-planar-primitive `prim`.
-std::vector<std::vector<lcts::Vec3>> resting_footprints(const lcts::Geometry& geometry,
-                                                         std::uint32_t prim,
-                                                         double tolerance);
+/// Finds footprints on the planes of a geometry's primitives. Holds a uniform
+/// grid of the primitives' bounds: one query visits the primitives near the
+/// primitive and near the ends of the chains it follows. A footprint that
+/// covers the whole primitive without crossing its bounds is not found (such
+/// a primitive receives no light and reflects none, so it costs no energy).
+/// Not thread-safe (queries share scratch space).
+class FootprintFinder {
+  public:
+    /// `geometry` must outlive the finder. `tolerance` (length) decides which
+    /// vertices lie in a plane and which edges meet.
+    FootprintFinder(const lcts::Geometry& geometry, double tolerance);
+
+    /// The regions of the plane of planar primitive `prim` (its front side)
+    /// that solids resting on it cover: closed loops, counter-clockwise about
+    /// the plane's normal, each chained from the bottom edges of faces that
+    /// stand on the plane (an edge within the tolerance of it, every other
+    /// vertex in front) and enclosing the side those faces turn their backs
+    /// to. Chains that do not close and loops around the free side (the walls
+    /// of a room around its floor) are no footprints. Only triangles and
+    /// polygons count; spheres and cones never rest. Loops come in the order
+    /// of the least primitive id among their faces. Empty for a sphere or
+    /// cone `prim`.
+    std::vector<std::vector<lcts::Vec3>> resting_on(std::uint32_t prim);
+
+  private:
+    struct Edge {
+        lcts::Vec3 a, b;  // the covered side on the left, about the plane's normal
+        std::uint32_t prim;
+        bool used = false;
+    };
+    struct Plane {
+        lcts::Vec3d normal, origin;
+        std::uint32_t prim;  // the primitive the plane is of
+    };
+    // Appends the bottom edges of faces standing on `plane` among the
+    // primitives in the grid cells `box` overlaps that this query has not
+    // visited yet.
+    void collect(const lcts::Aabb& box, const Plane& plane, std::vector<Edge>& edges);
+
+    const lcts::Geometry& m_geometry;
+    double m_tolerance;
+    lcts::Aabb m_box;
+    int m_cells = 1;  // per axis
+    std::vector<std::vector<std::uint32_t>> m_grid;
+    std::vector<std::uint32_t> m_stamp;  // last query that visited a primitive
+    std::uint32_t m_query = 0;
+};
 
 }  // namespace radiosity

@@ -74,11 +74,11 @@ void add_convex(std::vector<InputPatch>& out, const InputPatch& proto,
 
 // Convex cuts of the footprints resting on `prim`: each footprint itself when
 // convex, else its ear-clipped triangles.
-std::vector<std::vector<Vec3d>> footprint_cuts(const lcts::Geometry& g,
+std::vector<std::vector<Vec3d>> footprint_cuts(FootprintFinder& finder,
                                                std::uint32_t prim, const Vec3d& normal,
-                                               int axis_u, int axis_v, double tolerance) {
+                                               int axis_u, int axis_v) {
     std::vector<std::vector<Vec3d>> cuts;
-    for (const std::vector<Vec3>& f : resting_footprints(g, prim, tolerance)) {
+    for (const std::vector<Vec3>& f : finder.resting_on(prim)) {
         if (lcts::is_convex_polygon(f, normal, 1e-9)) {
             cuts.emplace_back();
             for (const Vec3& v : f) cuts.back().push_back(v.cast<double>());
@@ -105,6 +105,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
     const lcts::Geometry& g = scene.geometry;
     const double tolerance =
         1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
+    FootprintFinder finder(g, tolerance);
     for (std::uint32_t prim = 0; prim < g.size(); ++prim) {
         const lcts::PrimType type = g.type(prim);
         if (type == lcts::PrimType::Sphere || type == lcts::PrimType::Cone) continue;
@@ -136,7 +137,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
         // Remove what solids resting on the primitive cover: no light reaches
         // it and none leaves it.
         const std::vector<std::vector<Vec3d>> cuts =
-            footprint_cuts(g, prim, normal, axis_u, axis_v, tolerance);
+            footprint_cuts(finder, prim, normal, axis_u, axis_v);
         if (cuts.empty()) {
             for (const std::vector<Vec3>& p : pieces) add_convex(out, proto, p);
             continue;

@@ -28,7 +28,7 @@ struct InputPatch {
 /// triangles and convex quads are kept; convex n-gons (n > 4) become a strip of
 /// quads (plus a triangle for odd n) paired from both ends of the vertex loop;
 /// concave polygons are ear-clipped into triangles. The footprints of solids
-/// resting on a primitive (resting_footprints, tolerance 1e-6 × the scene's
+/// resting on a primitive (FootprintFinder, tolerance 1e-6 × the scene's
 /// extent) are cut out first: the convex pieces left around them become
 /// patches the same way, and the covered part makes none. Spheres and cones
 /// make no patches (they only occlude). Zero-area pieces are dropped.
