@@ -5,15 +5,13 @@ include(GoogleTest)
 # Timeout of each test case, in seconds, by executable: about five times the
 # slowest case of a Release build (at least 30 s), times 8 under the
 # sanitizers. Slowest cases as measured: radiosity_reference_test 102 s,
-# radiosity_energy_test (case) 13 s, traverse_test 13 s, viewer_screenshot_test
-# 10 s, radiosity_solver_test 7 s,
+# traverse_test 13 s, viewer_screenshot_test 10 s, radiosity_solver_test 7 s,
 # lcts_exactness_test 3.5 s, oracle_exactness_test 3.3 s, kdtree_test 2.7 s, the
 # rest below 3 s. Test files not listed get 60 s.
 set(LCTS_TEST_TIMEOUTS
   cli_test=60 embree_test=30 geometry_test=30 kdtree_test=30 lcts_exactness_test=60
   lit_spd_test=30 oracle_exactness_test=60 radiosity_form_factor_test=30
-  radiosity_energy_test=75 radiosity_links_test=30 radiosity_reference_test=600
-  radiosity_solver_test=60
+  radiosity_links_test=30 radiosity_reference_test=600 radiosity_solver_test=60
   render_test=30 room_scene_test=30 scene_fuzz_test=30 scene_load_test=30
   shaft_test=30 spd_generate_test=30 traverse_spd_test=30 traverse_test=120
   traverse_tree_test=30 viewer_screenshot_test=120 visibility_oracle_test=30)
