@@ -17,11 +17,13 @@
 // front side of a patch. (A one-off path tracer with next-event estimation, not kept,
 // 40 000 paths per element, agreed with the reference on 16 elements within 0.3–2.7 %.)
 //
-// Measured: RMS per wall floor 1.8 %, ceiling 1.5 %, back 1.5 %, left 1.6 %, right
-// 1.2 % (wall means within 0.1–1.0 %), 22 071 leaves. At the default settings (BF
-// refinement alone) it is floor 11 %, ceiling 9.6 %, back 5.2 %, left 6.6 %, right
-// 4.2 %: leaves coarser than the reference where the radiosity varies, and
-// area-averaged sources that leave the ceiling 2.4 % dark.
+// Both meshes are of the same patches, so neither has the floor under the blocks
+// (make_patches cuts it away). Measured: RMS per wall floor 1.7 %, ceiling 1.6 %,
+// back 1.7 %, left 1.7 %, right 1.4 % (wall means within 0.1–0.9 %), 24 297
+// leaves. At the default settings (BF refinement alone) it is floor 6.9 %, ceiling
+// 9.5 %, back 4.8 %, left 6.6 %, right 4.0 %: leaves coarser than the reference
+// where the radiosity varies, and a ceiling 1.7 % dark (2.3 % before the cut;
+// docs/design-notes.md, "Energy").
 #include <gtest/gtest.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
