@@ -265,13 +265,13 @@ TEST(Traverse, HitExactlyOnSplitPlaneTiesBySmallestId) {
     EXPECT_EQ(closest_hit_rope(tree, down, c).prim, 9u);
 }
 
-// Known defect, kept disabled until the traversal handles it: a segment that
-// lies in a split plane within a rounding of its height (y = 1.95, the
-// underside of a shelf's top board and a box top beside it) meets the edge of
-// the board's end face (primitive 101) at t = 0.192; brute force and the shaft
-// and hlcts oracles see the hit, the kd and rope traversals descend only below
-// the plane and miss it. Found by the brute-force oracle test on rooms.
-TEST(Traverse, DISABLED_SegmentInASplitPlaneMeetsAnEdge) {
+// A segment that lies in a split plane within a rounding of its height
+// (y = 1.95, the underside of a shelf's top board and a box top beside it)
+// meets the edge of the board's end face (primitive 101) at t = 0.192. The
+// traversals once gave the child above the plane a zero-length interval and
+// missed it; both children must get the stretch within eps of the plane.
+// Found by the brute-force oracle test on rooms.
+TEST(Traverse, SegmentInASplitPlaneMeetsAnEdge) {
     const auto path = std::filesystem::temp_directory_path() / "lcts_traverse_room.obj";
     scenes::write_room({8, 4}, path);
     const Scene scene = load_scene(path);

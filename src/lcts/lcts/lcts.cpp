@@ -267,8 +267,8 @@ class LctsBuilder {
         return r;
     }
 
-    // Range of coordinate k of the point where every ray of the shaft meets
-    // plane p (as the node's entry point when `entry`, else its exit point).
+    // Range of coordinate k of the point where every ray of the shaft enters
+    // (`entry`) or leaves plane p as the node's entry or exit point.
     Range plane_range(std::uint32_t p, bool entry, int k) const {
         if (is_kd_plane(p)) {
             const KdNode& nd = m_tree.node(p);
@@ -299,7 +299,9 @@ class LctsBuilder {
                 scale = std::max({scale, std::fabs(v), std::fabs(ray.org[k]),
                                   std::fabs(v - ray.org[k]) * graze});
             }
-            r.err = kRelMargin * scale;
+            // TA_B^rec enters and leaves the plane where the ray enters and leaves
+            // its eps-slab, up to eps·|dir_k / dir_kp| <= eps·graze from v.
+            r.err = kRelMargin * scale + m_eps_max * graze;
             return r;
         }
         // Root face or segment end: the root frame's points

@@ -30,7 +30,9 @@ struct CutRay {
         return true;
     }
 
-    // Parameter and point of plane p for entry i as its entry or exit.
+    // Parameter and point of plane p as an entry's entry or exit, as TA_B^rec
+    // computes them: a split plane is entered where the ray enters the plane's
+    // eps-slab and left where it leaves it.
     void at(std::uint32_t p, bool entry, float& t, Vec3& pt) const {
         if (!is_kd_plane(p)) {
             t = entry ? root.ta : root.tb;
@@ -39,9 +41,9 @@ struct CutRay {
         }
         const KdNode& nd = tree.node(p);
         const int k = nd.axis();
-        t = (nd.split() - ray.org[k]) / ray.dir[k];
-        pt = detail::point_at(ray, t);
-        pt[k] = nd.split();
+        const detail::SlabInterval slab = detail::plane_slab(ray, k, nd.split(), tol.eps);
+        t = entry ? slab.lo : slab.hi;
+        pt = detail::point_on_plane(ray, t, k, nd.split());
     }
 };
 
@@ -62,13 +64,15 @@ std::optional<Hit> termination_hit(const CutRay& cr, const Lcts& cut,
                                    TraversalCounters& c) {
     if (cut.termination_entry() == kNoEntry) return std::nullopt;
     const LctsEntry& e = cut.entries()[cut.termination_entry()];
-    float t_exit;
+    // Where the cells behind the exit plane begin for this ray (TA_B^rec's
+    // entry of the next cell, which is earlier than the exit of this one)
+    float t_next;
     Vec3 p;
-    cr.at(e.exit_plane, false, t_exit, p);
+    cr.at(e.exit_plane, is_kd_plane(e.exit_plane), t_next, p);
     ++c.intersections;
     float t;
     if (cr.tree.geometry().intersect(cut.termination_prim(), cr.ray, t) &&
-        t < t_exit - cr.tol.margin)
+        t < t_next - cr.tol.margin)
         return Hit{t, cut.termination_prim()};
     return std::nullopt;
 }

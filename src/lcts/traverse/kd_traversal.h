@@ -47,6 +47,26 @@ inline Vec3 point_at(const Ray& ray, float t) {
     return p;
 }
 
+/// point_at(ray, t) with coordinate k set to s exactly (a point on a plane).
+inline Vec3 point_on_plane(const Ray& ray, float t, int k, float s) {
+    Vec3 p = point_at(ray, t);
+    p[k] = s;
+    return p;
+}
+
+/// Parameter interval in which the ray lies within eps of the plane x_k = s
+/// (lo <= hi). Only for dir[k] != 0; a ray parallel to the plane is within eps
+/// of it everywhere or nowhere.
+struct SlabInterval {
+    float lo, hi;
+};
+
+inline SlabInterval plane_slab(const Ray& ray, int k, float s, float eps) {
+    const float t0 = (s - eps - ray.org[k]) / ray.dir[k];
+    const float t1 = (s + eps - ray.org[k]) / ray.dir[k];
+    return t0 <= t1 ? SlabInterval{t0, t1} : SlabInterval{t1, t0};
+}
+
 /// A stack entry of TA_B^rec: node, entry/exit parameters and points, the exit
 /// plane of the node's cell, and the node's record (when recording).
 struct Frame {
@@ -215,14 +235,17 @@ struct TreeRecorder {
 //
 // Per interior node with split s on axis k, entry point a and exit point b:
 // both points strictly on one side → that child only (LEFT / RIGHT); on
-// different sides → both, near first, the far child pushed with the entry
-// point on the plane (the split coordinate forced to s): the only two cases
-// that compute a plane distance. When a or b lies on the plane (within eps)
-// we also visit both children — Havran goes to one child only there, but
-// with the Wald–Havran classification a primitive touching the plane from one
-// side is stored on that side only, so a ray starting, ending or running in
-// the plane must see both. A ray inside the plane (dir[k] == 0) gives both
-// children the full interval.
+// different sides → both, near first (the side the ray comes from), the far
+// child pushed with its entry point on the plane (the split coordinate forced
+// to s). When a or b lies on the plane (within eps) we also visit both
+// children — Havran goes to one child only there, but with the Wald–Havran
+// classification a primitive touching the plane from one side is stored on
+// that side only, so a ray starting, ending or running in the plane must see
+// both. Each child gets the part of the segment on its side plus the part
+// within eps of the plane (plane_slab): the near child up to where the ray
+// leaves that slab, the far child from where it enters it, so a ray running
+// within rounding of the plane (dir[k] tiny or 0) gives both children the
+// whole stretch it spends there.
 template <class Visitor, class Recorder>
 void traverse_stack(const KdTree& tree, const Ray& ray, const Tolerance& tol,
                     std::vector<Frame>& stack, Visitor& vis, Recorder& rec,
@@ -261,14 +284,8 @@ void traverse_stack(const KdTree& tree, const Ray& ray, const Tolerance& tol,
                 f.rec = rec.child(f.rec, 0, n, f.exit_plane);
                 continue;
             }
-            // Both children: near one first
-            bool near_left;
-            if (!a_on)
-                near_left = da < 0.0f;
-            else if (!b_on)
-                near_left = db > 0.0f;
-            else
-                near_left = ray.dir[k] >= 0.0f;
+            // Both children: the near one (the side the ray comes from) first
+            const bool near_left = ray.dir[k] >= 0.0f;
             const std::uint32_t near = near_left ? left : right;
             const std::uint32_t far = near_left ? right : left;
             rec.decide(f.rec, near_left ? TraversalDecision::LeftRight
@@ -278,15 +295,13 @@ void traverse_stack(const KdTree& tree, const Ray& ray, const Tolerance& tol,
             g.rec = rec.child(f.rec, 1, far, f.exit_plane);
             std::uint32_t near_exit = f.exit_plane;
             if (ray.dir[k] != 0.0f) {
-                // Distance to the plane, clamped into the cell's interval
-                float ts = (s - ray.org[k]) / ray.dir[k];
-                ts = std::min(std::max(ts, f.ta), f.tb);
-                Vec3 p = point_at(ray, ts);
-                p[k] = s;
-                g.ta = ts;
-                g.a = p;
-                f.tb = ts;
-                f.b = p;
+                // Far entry and near exit: the slab's ends, clamped into the cell's
+                // interval
+                const SlabInterval slab = plane_slab(ray, k, s, eps);
+                g.ta = std::min(std::max(slab.lo, f.ta), f.tb);
+                g.a = point_on_plane(ray, g.ta, k, s);
+                f.tb = std::min(std::max(slab.hi, f.ta), f.tb);
+                f.b = point_on_plane(ray, f.tb, k, s);
                 near_exit = n;
             }
             stack.push_back(g);
