@@ -6,9 +6,13 @@
 // primitive.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <map>
 #include <memory>
 #include <random>
+#include <set>
+#include <utility>
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
@@ -161,13 +165,39 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
     }
 }
 
-// Random quads of the scene's quad primitives, random sub-rectangles of each;
-// with `brute`, every kd answer also against brute force; with `facing_only`,
-// only pairs that face each other (the links the solver makes). Returns what
-// the links covered.
+// A random element of quad q: the whole quad a third of the time (touching its
+// neighbours), a sliver along one of its edges or a corner square at one of its
+// vertices a sixth of the time each (segments along edges and through
+// vertices), otherwise a random sub-rectangle.
+Quad edge_element(std::span<const Vec3> q, std::mt19937& rng) {
+    std::uniform_real_distribution<float> u(0, 1);
+    constexpr float thin = 1e-3f;
+    const int kind = static_cast<int>(rng() % 6);
+    const int side = static_cast<int>(rng() % 4);
+    const float lo = side & 1 ? 1 - thin : 0, hi = side & 1 ? 1 : thin;
+    switch (kind) {
+        case 0:
+        case 1:
+            return sub_quad(q, 0, 1, 0, 1);
+        case 2:
+            return side < 2 ? sub_quad(q, lo, hi, 0, 1) : sub_quad(q, 0, 1, lo, hi);
+        case 3: {
+            const float v0 = side < 2 ? 0 : 1 - thin;
+            return sub_quad(q, lo, hi, v0, v0 + thin);
+        }
+        default: {
+            const float u0 = 0.9f * u(rng), v0 = 0.9f * u(rng);
+            return sub_quad(q, u0, u0 + 0.1f * (1 + u(rng)) * (1 - u0), v0,
+                            v0 + 0.1f * (1 + u(rng)) * (1 - v0));
+        }
+    }
+}
+
+// Random pairs of the scene's quad primitives, facing or not, an edge_element
+// of each; with `brute`, every kd answer also against brute force. Returns
+// what the links covered.
 Compared check_scene_links(const Geometry& g, const KdTree& tree, unsigned seed,
-                           int links, int samples, bool brute = false,
-                           bool facing_only = false) {
+                           int links, int samples, bool brute = false) {
     std::vector<std::uint32_t> quads;
     for (std::uint32_t p = 0; p < g.size(); ++p)
         if (g.type(p) == PrimType::Polygon && g.polygon(p).count == 4) quads.push_back(p);
@@ -184,23 +214,13 @@ Compared check_scene_links(const Geometry& g, const KdTree& tree, unsigned seed,
         if (a == b) continue;
         ++pairs;
         auto element = [&](std::uint32_t p) {
-            // Whole patch a third of the time (touching its neighbours),
-            // otherwise a random sub-element.
-            if (rng() % 3 == 0) return sub_quad(g.polygon_vertices(p), 0, 1, 0, 1);
-            const float u0 = 0.9f * u(rng), v0 = 0.9f * u(rng);
-            return sub_quad(g.polygon_vertices(p), u0,
-                            u0 + 0.1f * (1 + u(rng)) * (1 - u0), v0,
-                            v0 + 0.1f * (1 + u(rng)) * (1 - v0));
+            return edge_element(g.polygon_vertices(p), rng);
         };
         const Quad ea = element(a), eb = element(b);
-        if (facing_only && !polygons_face_each_other(ea, eb)) {
-            --pairs;
-            continue;
-        }
         check_link(o, ea, a, eb, b, seed * 100003ull + i, samples, compared);
     }
     // Each link: itself, 4 children and 16 grandchildren, all compared.
-    EXPECT_GT(pairs, facing_only ? links / 5 : links * 9 / 10);
+    EXPECT_GT(pairs, links * 9 / 10);
     EXPECT_EQ(compared.queries, 21 * pairs);
     if (brute) {
         EXPECT_EQ(compared.brute_force, 21 * pairs);
@@ -275,12 +295,10 @@ TEST(VisibilityOracles, ClutteredRoomPerSegmentAndPerLink) {
 // Small rooms over several seeds, every answer also against brute force: walls
 // and floor touching every box, shelf boards 2 mm from their panels, faces on
 // the kd-tree's split planes (the boxes' axis-aligned faces and the walls).
-// Pairs that face each other only: between coplanar faces of a shelf (a
-// board's underside and a box top in the same plane, y = 1.95) kd and rope
-// miss, by a rounding of the segment's height, the edge of a board end that
-// brute force, shaft and hlcts hit (see the disabled traversal test
-// Traverse.DISABLED_SegmentInASplitPlaneMeetsAnEdge); the solver never links
-// such pairs.
+// All pairs, also those that do not face each other: between coplanar faces of
+// a shelf (a board's underside and a box top in the same plane, y = 1.95) the
+// segments run within a rounding of a split plane (see
+// Traverse.SegmentInASplitPlaneMeetsAnEdge).
 TEST(VisibilityOracles, RoomsOverSeedsAgainstBruteForce) {
     for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
         SCOPED_TRACE("room seed " + std::to_string(seed));
@@ -289,11 +307,66 @@ TEST(VisibilityOracles, RoomsOverSeedsAgainstBruteForce) {
         scenes::write_room({8, seed}, path);
         const Scene scene = load_scene(path);
         const KdTree tree(scene.geometry, KdBuildParams::standard());
-        check_scene_links(scene.geometry, tree, 10 + seed, 200, 1, true, true);
-        expect_every_kind(
-            check_scene_links(scene.geometry, tree, 20 + seed, 80, 16, true, true),
-            "small room");
+        check_scene_links(scene.geometry, tree, 10 + seed, 200, 1, true);
+        expect_every_kind(check_scene_links(scene.geometry, tree, 20 + seed, 80, 16, true),
+                          "small room");
     }
+}
+
+// The quads of `tree`'s geometry that lie in one of its split planes (every
+// vertex's coordinate on the split axis equal to the split), by plane.
+std::map<std::pair<int, float>, std::vector<std::uint32_t>> quads_in_split_planes(
+    const KdTree& tree) {
+    const Geometry& g = tree.geometry();
+    std::set<std::pair<int, float>> planes;
+    for (const KdNode& n : tree.nodes())
+        if (!n.is_leaf()) planes.insert({n.axis(), n.split()});
+    std::map<std::pair<int, float>, std::vector<std::uint32_t>> out;
+    for (std::uint32_t p = 0; p < g.size(); ++p) {
+        if (g.type(p) != PrimType::Polygon || g.polygon(p).count != 4) continue;
+        const auto v = g.polygon_vertices(p);
+        for (int k = 0; k < 3; ++k) {
+            const bool flat = std::all_of(v.begin(), v.end(),
+                                          [&](const Vec3& x) { return x[k] == v[0][k]; });
+            if (flat && planes.count({k, v[0][k]})) out[{k, v[0][k]}].push_back(p);
+        }
+    }
+    return out;
+}
+
+// Links between coplanar quads lying in a split plane of the tree: their
+// segments run in the plane (within the rounding of the sample points), along
+// the quads' edges (slivers) and through their vertices (corners), and graze
+// every primitive touching the plane from either side. Every oracle against
+// brute force.
+TEST(VisibilityOracles, SegmentsInSplitPlanesAgainstBruteForce) {
+    const auto path = std::filesystem::temp_directory_path() / "lcts_oracles_planes.obj";
+    scenes::write_room({8, 1}, path);
+    const Scene scene = load_scene(path);
+    const Geometry& g = scene.geometry;
+    const KdTree tree(g, KdBuildParams::standard());
+    const Oracles o(tree, &g);
+    std::mt19937 rng(7);
+    Compared compared;
+    int links = 0, planes = 0;
+    for (const auto& [plane, quads] : quads_in_split_planes(tree)) {
+        if (quads.size() < 2) continue;
+        ++planes;
+        // Up to 8 pairs per plane, spread over the plane's quads.
+        for (int i = 0; i < 8; ++i) {
+            const std::size_t ia = rng() % quads.size();
+            const std::size_t ib = (ia + 1 + rng() % (quads.size() - 1)) % quads.size();
+            const std::uint32_t a = quads[ia], b = quads[ib];
+            check_link(o, edge_element(g.polygon_vertices(a), rng), a,
+                       edge_element(g.polygon_vertices(b), rng), b, 500 + links, 4,
+                       compared);
+            ++links;
+        }
+    }
+    EXPECT_GE(planes, 5);
+    EXPECT_EQ(compared.brute_force, 21 * links);
+    EXPECT_GT(compared.visible, 0);
+    EXPECT_GT(compared.blocked + compared.partial, 0);
 }
 
 TEST(VisibilityOracles, RandomSoupsAroundRandomShafts) {
