@@ -13,6 +13,11 @@ namespace radiosity::cmd {
 const std::string& command_line();
 void set_command_line(int argc, char** argv);
 
+/// Makes `app` the `radiosity` tool: the --version flag, exactly one
+/// subcommand required, and every subcommand below with its options and
+/// callback. app.parse() then runs the chosen subcommand's callback.
+void add_commands(CLI::App& app);
+
 void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
