@@ -134,6 +134,21 @@ vtkSmartPointer<vtkPolyData> to_polygons(const std::filesystem::path& file,
     return out;
 }
 
+/// Throws when a cell of `data` names a point the data does not have.
+void check_point_ids(const std::filesystem::path& file, vtkDataSet* data) {
+    const vtkIdType points = data->GetNumberOfPoints();
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c) {
+        data->GetCellPoints(c, ids);
+        for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
+            if (ids->GetId(i) < 0 || ids->GetId(i) >= points)
+                throw ViewerInputError(
+                    file, "cell " + std::to_string(c) + " names point " +
+                              std::to_string(ids->GetId(i)) + ", but the file has " +
+                              std::to_string(points) + " points");
+    }
+}
+
 /// Reads any of the supported formats; `lines` selects which cells a
 /// polydata must consist of.
 vtkSmartPointer<vtkPolyData> read_any(const std::filesystem::path& file, bool lines) {
@@ -179,6 +194,7 @@ vtkSmartPointer<vtkPolyData> read_any(const std::filesystem::path& file, bool li
     if (data == nullptr || data->GetNumberOfCells() == 0)
         throw ViewerInputError(file,
                                std::string("holds no ") + (lines ? "lines" : "polygons"));
+    check_point_ids(file, data);
 
     // Polydata of the right kind is used as is; anything else is converted
     auto* poly = vtkPolyData::SafeDownCast(data);

@@ -30,13 +30,15 @@ std::vector<std::string> take_vtk_errors();
 
 /// Reads a radiosity solution: `.vtp` (VTK XML PolyData), `.vtu` (XML
 /// UnstructuredGrid) or `.vtk` (legacy), converted to polygons in the file's
-/// cell order. Requires at least one polygon, only surface cells, and a
-/// cell-data array `radiosity` with 3 components; point-data `radiosity`, if
-/// present, must have 3 components too. Throws ViewerInputError otherwise
+/// cell order. Requires at least one polygon, only surface cells, point ids
+/// that name points of the file, and a cell-data array `radiosity` with 3
+/// components; point-data `radiosity`, if present, must have 3 components
+/// too. Throws ViewerInputError otherwise
 /// (missing, empty, corrupt file, unknown extension).
 vtkSmartPointer<vtkPolyData> read_solution(const std::filesystem::path& file);
 
-/// Reads a links file (same formats): line cells with cell data
+/// Reads a links file (same formats): line cells (point ids checked as for
+/// solutions) with cell data
 /// `form_factor`, `source_element`, `receiver_element` (1 component each) and
 /// optionally `visibility`, and optionally the oracle's per-link details:
 /// cell data `oracle_first`, `oracle_count` giving ranges inside field data
