@@ -53,9 +53,9 @@ if(NOT LCTS_SANITIZE)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 endif()
 
-# libFuzzer targets of the scene readers: a clang build with -DLCTS_FUZZ=ON
-# (tests/fuzz/README.md).
-option(LCTS_FUZZ "Build the libFuzzer targets of the scene readers (clang only)" OFF)
+# libFuzzer targets of the scene readers, the command line and the viewer's
+# readers: a clang build with -DLCTS_FUZZ=ON (tests/fuzz/README.md).
+option(LCTS_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 if(LCTS_FUZZ)
   add_subdirectory(fuzz)
 endif()

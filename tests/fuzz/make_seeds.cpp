@@ -3,15 +3,21 @@
 // its smallest size, and PLY versions of the room in all three formats with
 // the extra elements and properties a PLY file may carry.
 //
-// Usage: fuzz_make_seeds SOURCE_DIR OUT_DIR   (writes OUT_DIR/{obj,mtl,nff,ply})
+// Also command lines for the CLI target and the choices of a valid solution
+// and links file for the structure-aware `.vtp` target.
+//
+// Usage: fuzz_make_seeds SOURCE_DIR OUT_DIR
+//        (writes OUT_DIR/{obj,mtl,nff,ply,cli,vtp})
 
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "lcts/scene/load.h"
 #include "scenes/lit/lit_spd.h"
@@ -113,6 +119,40 @@ void write(const fs::path& path, const std::string& bytes) {
     if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
+// Command lines for fuzz_cli, one argument per line.
+std::string argument_lines(std::initializer_list<const char*> args) {
+    std::string out;
+    for (const char* a : args) out += std::string(out.empty() ? "" : "\n") + a;
+    return out;
+}
+
+// Bytes from which FuzzedDataProvider returns `choices` in order: it consumes
+// from the end, one byte per choice among at most 256 options.
+std::string provider_bytes(std::initializer_list<int> choices) {
+    std::string out;
+    for (int c : choices) out.insert(out.begin(), static_cast<char>(c));
+    return out;
+}
+
+// fuzz_vtp's choices (see polydata_file there) for a solution of one unit
+// quad and for a links file of one line, both valid.
+std::string vtp_seed(bool links) {
+    std::string s = provider_bytes({4, 1, 1, 1, 1, links ? 1 : 0, 1, 0, 0});
+    // Cell data: radiosity (0.5, 0.5, 0.5) for the quad; form factor 0.5 and
+    // source and receiver element 0 for the line (Int32 ids).
+    std::string arrays = links ? provider_bytes({3, 1, 8, 0, 0, 3,  8, 0, 1, 10, 2,
+                                                 0, 3, 0, 0, 1, 11, 2, 0, 3, 0,  0})
+                               : provider_bytes({1, 1, 0, 0, 2, 3, 8, 8, 8, 0});
+    // Points (0,0,0) (1,0,0) (1,1,0) (0,1,0) in ASCII, then the cell.
+    std::string points;
+    for (int v : {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0})
+        points.insert(0, provider_bytes({0, v}));
+    points.insert(0, provider_bytes({0}));
+    const std::string cell = links ? provider_bytes({1, 1, 0, 1, 1, 0})
+                                   : provider_bytes({3, 1, 0, 1, 1, 1, 2, 1, 3, 0});
+    return cell + points + arrays + s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -122,7 +162,7 @@ int main(int argc, char** argv) {
     }
     const fs::path src = argv[1], out = argv[2];
     try {
-        for (const char* dir : {"obj", "mtl", "nff", "ply"})
+        for (const char* dir : {"obj", "mtl", "nff", "ply", "cli", "vtp"})
             fs::create_directories(out / dir);
 
         // OBJ and MTL: the Cornell box, the test data, a room and a lit SPD
@@ -155,6 +195,24 @@ int main(int argc, char** argv) {
                   to_ply(room, format));
         fs::remove(out / "ply-room.obj");
         fs::remove(out / "ply-room.mtl");
+
+        // The command line: each subcommand with typical options.
+        const std::pair<const char*, std::string> lines[] = {
+            {"solve", argument_lines({"solve", "scenes/cornell-box.obj", "-o", "out.vtp",
+                                      "--stats", "out.json", "--visibility", "hlcts",
+                                      "--eps", "1e-3", "--max-memory", "512M", "-q"})},
+            {"render", argument_lines({"render", "out.vtp", "--resolution", "64"})},
+            {"info", argument_lines({"info", "scenes/cornell-box.obj"})},
+            {"spd", argument_lines({"spd", "balls", "--size", "2", "-o", "b.nff"})},
+            {"scene", argument_lines({"scene", "room", "--boxes", "8"})},
+            {"viewfactors", argument_lines({"viewfactors", "--help"})},
+            {"exchange", argument_lines({"exchange", "--help"})},
+            {"version", argument_lines({"--version"})}};
+        for (const auto& [name, text] : lines) write(out / "cli" / name, text);
+
+        // The viewer's readers: a valid solution and a valid links file.
+        write(out / "vtp" / "solution", vtp_seed(false));
+        write(out / "vtp" / "links", vtp_seed(true));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;
