@@ -308,8 +308,9 @@ TEST(VisibilityOracles, RoomsOverSeedsAgainstBruteForce) {
         const Scene scene = load_scene(path);
         const KdTree tree(scene.geometry, KdBuildParams::standard());
         check_scene_links(scene.geometry, tree, 10 + seed, 200, 1, true);
-        expect_every_kind(check_scene_links(scene.geometry, tree, 20 + seed, 80, 16, true),
-                          "small room");
+        expect_every_kind(
+            check_scene_links(scene.geometry, tree, 20 + seed, 80, 16, true),
+            "small room");
     }
 }
 
