@@ -93,6 +93,14 @@ void check_reader(const std::filesystem::path& file, vtkAlgorithm* reader,
     throw ViewerInputError(file, problem);
 }
 
+/// The refusal of cell `c`, of the wrong kind for a links file (`lines`) or a
+/// solution.
+ViewerInputError wrong_cell(const std::filesystem::path& file, vtkIdType c, bool lines) {
+    return ViewerInputError(
+        file, "cell " + std::to_string(c) + " is not a " +
+                  (lines ? "line (not a links file?)" : "polygon (not a surface mesh?)"));
+}
+
 /// The surface cells of `data` as polygons, one per cell and in cell order,
 /// with the point and cell data shared.
 vtkSmartPointer<vtkPolyData> to_polygons(const std::filesystem::path& file,
@@ -111,10 +119,7 @@ vtkSmartPointer<vtkPolyData> to_polygons(const std::filesystem::path& file,
         const bool ok = lines ? (type == VTK_LINE || type == VTK_POLY_LINE)
                               : (type == VTK_TRIANGLE || type == VTK_QUAD ||
                                  type == VTK_POLYGON || type == VTK_PIXEL);
-        if (!ok)
-            throw ViewerInputError(file, "cell " + std::to_string(c) + " is not a " +
-                                             (lines ? "line (not a links file?)"
-                                                    : "polygon (not a surface mesh?)"));
+        if (!ok) throw wrong_cell(file, c, lines);
         if (type == VTK_PIXEL) {  // pixel order 0 1 3 2 → polygon order 0 1 2 3
             const vtkIdType quad[4] = {ids->GetId(0), ids->GetId(1), ids->GetId(3),
                                        ids->GetId(2)};
@@ -134,18 +139,30 @@ vtkSmartPointer<vtkPolyData> to_polygons(const std::filesystem::path& file,
     return out;
 }
 
-/// Throws when a cell of `data` names a point the data does not have.
+/// Throws when a cell of `data` names a point the data does not have. The
+/// connectivity arrays are checked as read (VTK's own cell queries may crash
+/// on such ids); data sets other than polydata and unstructured grids number
+/// their points implicitly.
 void check_point_ids(const std::filesystem::path& file, vtkDataSet* data) {
     const vtkIdType points = data->GetNumberOfPoints();
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c) {
-        data->GetCellPoints(c, ids);
-        for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
-            if (ids->GetId(i) < 0 || ids->GetId(i) >= points)
+    if (points == 0) throw ViewerInputError(file, "has cells but no points");
+    std::vector<vtkCellArray*> arrays;
+    if (auto* poly = vtkPolyData::SafeDownCast(data))
+        arrays = {poly->GetVerts(), poly->GetLines(), poly->GetPolys(),
+                  poly->GetStrips()};
+    else if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+        arrays = {grid->GetCells()};
+    for (vtkCellArray* cells : arrays) {
+        if (cells == nullptr) continue;
+        vtkDataArray* ids = cells->GetConnectivityArray();
+        for (vtkIdType i = 0; i < ids->GetNumberOfTuples(); ++i) {
+            const double id = ids->GetComponent(i, 0);
+            if (!(id >= 0 && id < static_cast<double>(points)))
                 throw ViewerInputError(
-                    file, "cell " + std::to_string(c) + " names point " +
-                              std::to_string(ids->GetId(i)) + ", but the file has " +
-                              std::to_string(points) + " points");
+                    file, "a cell names point " +
+                              std::to_string(static_cast<long long>(id)) +
+                              ", but the file has " + std::to_string(points) + " points");
+        }
     }
 }
 
@@ -196,12 +213,19 @@ vtkSmartPointer<vtkPolyData> read_any(const std::filesystem::path& file, bool li
                                std::string("holds no ") + (lines ? "lines" : "polygons"));
     check_point_ids(file, data);
 
-    // Polydata of the right kind is used as is; anything else is converted
-    auto* poly = vtkPolyData::SafeDownCast(data);
-    if (poly != nullptr) {
-        const vtkIdType wanted =
-            lines ? poly->GetNumberOfLines() : poly->GetNumberOfPolys();
-        if (wanted == poly->GetNumberOfCells()) return poly;
+    // Polydata of the right kind is used as is, other polydata refused at its
+    // first cell of another kind (VTK numbers verts, lines, polys, strips; its
+    // cell queries may crash on such files); other data sets are converted.
+    if (auto* poly = vtkPolyData::SafeDownCast(data)) {
+        const vtkIdType verts = poly->GetNumberOfVerts(),
+                        n_lines = poly->GetNumberOfLines();
+        if ((lines ? n_lines : poly->GetNumberOfPolys()) == poly->GetNumberOfCells())
+            return poly;
+        const vtkIdType other = verts > 0     ? 0
+                                : lines       ? n_lines
+                                : n_lines > 0 ? 0
+                                              : poly->GetNumberOfPolys();
+        throw wrong_cell(file, other, lines);
     }
     return to_polygons(file, data, lines);
 }

@@ -1,16 +1,15 @@
 // libFuzzer target for the `radiosity` command line. The input is split at
 // newlines into argument words and parsed by the tool's own CLI11 app, every
-// subcommand registered, with every subcommand's callback removed: each option
-// check and validator runs, no command does. A parse may succeed or throw
-// CLI11's errors (then the message with its suggestion is formed, as main
-// does) or lcts::InputError; any other exception, a crash or a sanitizer
-// report aborts the run with the input saved.
+// subcommand registered, stopped where the chosen subcommand's callback would
+// start: each option check and validator runs, no command does. A parse may succeed or
+// throw CLI11's errors (then the message with its suggestion is formed, as main does) or
+// lcts::InputError; any other exception, a crash or a sanitizer report aborts the run
+// with the input saved.
 
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,13 +20,19 @@
 
 namespace {
 
-// Removes the callbacks of `app`'s subcommands, at every depth.
-void parse_only(CLI::App& app) {
-    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-        sub->callback(std::function<void()>());
-        parse_only(*sub);
-    }
-}
+// Thrown where the parse is complete and the callbacks would run.
+struct Parsed {};
+
+// The app whose parse ends before any callback: CLI11 calls pre_callback()
+// after parsing and checking everything, before the subcommands' callbacks.
+// (The callbacks themselves must stay: they own the options' storage.)
+class ParseOnlyApp : public CLI::App {
+  public:
+    using CLI::App::App;
+
+  private:
+    void pre_callback() override { throw Parsed{}; }
+};
 
 std::vector<std::string> words(const std::uint8_t* data, std::size_t size) {
     std::vector<std::string> out(1);
@@ -46,11 +51,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::vector<std::string> args = words(data, size);
     std::vector<const char*> argv{"radiosity"};
     for (const std::string& a : args) argv.push_back(a.c_str());
-    CLI::App app{"radiosity"};
+    ParseOnlyApp app{"radiosity"};
     radiosity::cmd::add_commands(app);
-    parse_only(app);
     try {
         app.parse(static_cast<int>(argv.size()), argv.data());
+    } catch (const Parsed&) {
+        // A command line the tool accepts.
     } catch (const CLI::Success& e) {
         // --help and --version: the text main prints, into a string.
         std::ostringstream out, err;

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -179,9 +180,13 @@ std::string data_array(const std::string& type, const std::string& name, int com
 }
 
 // Up to 8 arrays of one attribute group; `expected` is the group's natural
-// tuple count (points or cells; the cells for field data too).
+// tuple count (points or cells; the cells for field data too). Names are
+// distinct within the group: VTK 9.1's XML reader itself crashes on two cell
+// arrays of one name (in vtkXMLPolyDataReader::ReadArrayForCells), which no
+// check after reading can catch.
 std::string arrays(FuzzedDataProvider& in, int expected, int points, bool field) {
     std::string out;
+    std::set<std::string> names;
     const int n = in.ConsumeIntegralInRange(0, 8);
     for (int a = 0; a < n; ++a) {
         std::string name;
@@ -193,6 +198,7 @@ std::string arrays(FuzzedDataProvider& in, int expected, int points, bool field)
             for (int i = 0; i < len; ++i)
                 name += static_cast<char>('a' + in.ConsumeIntegralInRange(0, 25));
         }
+        if (!names.insert(name).second) continue;
         const std::string type =
             kTypes[in.ConsumeIntegralInRange<std::size_t>(0, std::size(kTypes) - 1)];
         const int components = in.ConsumeIntegralInRange(1, 12);
