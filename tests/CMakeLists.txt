@@ -13,7 +13,7 @@ set(LCTS_TEST_TIMEOUTS
   lit_spd_test=30 oracle_exactness_test=60 radiosity_form_factor_test=30
   radiosity_links_test=30 radiosity_reference_test=600 radiosity_solver_test=60
   render_test=30 room_scene_test=30 scene_fuzz_test=30 scene_load_test=30
-  shaft_test=30 spd_generate_test=30 traverse_spd_test=30 traverse_test=120
+  segment_packet_test=30 shaft_test=30 spd_generate_test=30 traverse_spd_test=30 traverse_test=120
   traverse_tree_test=30 viewer_screenshot_test=120 visibility_oracle_test=30)
 set(LCTS_TIMEOUT_FACTOR 1)
 if(LCTS_SANITIZE)

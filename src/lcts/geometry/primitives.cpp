@@ -89,18 +89,29 @@ Aabb clip_polygon_bounds(std::vector<Vec3d> poly, const Aabb& box) {
 
 }  // namespace
 
+// The triangle and polygon tests below are written out operation by operation
+// (products summed left to right, no fused multiply–add: this file is compiled
+// with -ffp-contract=off) so that the packet kernel (segment_packet.cpp)
+// reproduces them bit for bit in every lane, on every build.
+
 bool intersect(const Triangle& tri, const Ray& ray, float& t) {
-    const Vec3 pvec = ray.dir.cross(tri.e2);
-    const float det = tri.e1.dot(pvec);
+    const float dx = ray.dir.x(), dy = ray.dir.y(), dz = ray.dir.z();
+    const float ax = tri.e1.x(), ay = tri.e1.y(), az = tri.e1.z();
+    const float bx = tri.e2.x(), by = tri.e2.y(), bz = tri.e2.z();
+    // Möller–Trumbore: pvec = dir × e2, det = e1 · pvec.
+    const float px = dy * bz - dz * by, py = dz * bx - dx * bz, pz = dx * by - dy * bx;
+    const float det = ax * px + ay * py + az * pz;
     if (det == 0.0f) return false;
     const float inv = 1.0f / det;
-    const Vec3 tvec = ray.org - tri.v0;
-    const float u = tvec.dot(pvec) * inv;
+    const float tx = ray.org.x() - tri.v0.x(), ty = ray.org.y() - tri.v0.y(),
+                tz = ray.org.z() - tri.v0.z();
+    const float u = (tx * px + ty * py + tz * pz) * inv;
     if (!(u >= 0.0f && u <= 1.0f)) return false;
-    const Vec3 qvec = tvec.cross(tri.e1);
-    const float v = ray.dir.dot(qvec) * inv;
+    // qvec = tvec × e1.
+    const float qx = ty * az - tz * ay, qy = tz * ax - tx * az, qz = tx * ay - ty * ax;
+    const float v = (dx * qx + dy * qy + dz * qz) * inv;
     if (!(v >= 0.0f && u + v <= 1.0f)) return false;
-    const float tt = tri.e2.dot(qvec) * inv;
+    const float tt = (bx * qx + by * qy + bz * qz) * inv;
     if (!(tt >= ray.tmin && tt <= ray.tmax)) return false;
     t = tt;
     return true;
@@ -108,12 +119,14 @@ bool intersect(const Triangle& tri, const Ray& ray, float& t) {
 
 bool intersect(const Polygon& poly, std::span<const Vec3> pool, const Ray& ray,
                float& t) {
-    const float denom = poly.normal.dot(ray.dir);
+    const float nx = poly.normal.x(), ny = poly.normal.y(), nz = poly.normal.z();
+    const float denom = nx * ray.dir.x() + ny * ray.dir.y() + nz * ray.dir.z();
     if (denom == 0.0f) return false;
-    const float tt = (poly.d - poly.normal.dot(ray.org)) / denom;
+    const float tt =
+        (poly.d - (nx * ray.org.x() + ny * ray.org.y() + nz * ray.org.z())) / denom;
     if (!(tt >= ray.tmin && tt <= ray.tmax)) return false;
-    const Vec3 p = ray.at(tt);
-    const float pu = p[poly.axis_u], pv = p[poly.axis_v];
+    const float pu = ray.org[poly.axis_u] + tt * ray.dir[poly.axis_u];
+    const float pv = ray.org[poly.axis_v] + tt * ray.dir[poly.axis_v];
     // Crossing-number test in the projection plane (even–odd rule).
     bool inside = false;
     const Vec3* v = pool.data() + poly.first;
