@@ -14,6 +14,11 @@ std::vector<Vec3d> to_double(std::span<const Vec3> pts) {
     return out;
 }
 
+void to_double(std::span<const Vec3> pts, std::vector<Vec3d>& out) {
+    out.clear();
+    for (const Vec3& p : pts) out.push_back(p.cast<double>());
+}
+
 // Tolerance for "on the plane": the polygons' float vertices are planar only up
 // to rounding, so it scales with both the extent and the magnitude of the
 // coordinates.
@@ -66,6 +71,16 @@ Shaft::Shaft(const Aabb& box, std::vector<Plane> planes, double margin)
     for (Plane& p : m_planes) p.d += margin;
 }
 
+void Shaft::assign(const Aabb& box, std::span<const Plane> planes, double margin) {
+    m_box = box;
+    m_planes.assign(planes.begin(), planes.end());
+    m_margin = margin;
+    const float m = static_cast<float>(margin);
+    m_box.lo.array() -= m;
+    m_box.hi.array() += m;
+    for (Plane& p : m_planes) p.d += margin;
+}
+
 ShaftSide Shaft::classify(const Aabb& box) const {
     if ((box.hi.array() < m_box.lo.array()).any() ||
         (box.lo.array() > m_box.hi.array()).any())
@@ -94,12 +109,16 @@ bool Shaft::contains(const Vec3& p) const {
     return true;
 }
 
-Shaft polygon_shaft(std::span<const Vec3> p, std::span<const Vec3> q, double margin) {
-    const std::vector<Vec3d> pd = to_double(p), qd = to_double(q);
-    std::vector<Vec3d> all = pd;
+void polygon_shaft_into(std::span<const Vec3> p, std::span<const Vec3> q, double margin,
+                        Shaft& out) {
+    thread_local std::vector<Vec3d> pd, qd, all;
+    thread_local std::vector<Plane> planes;
+    to_double(p, pd);
+    to_double(q, qd);
+    all = pd;
     all.insert(all.end(), qd.begin(), qd.end());
     const double tol = tolerance_of(all);
-    std::vector<Plane> planes;
+    planes.clear();
 
     // Each polygon's own plane, when the other lies on one side of it.
     add_supporting_plane(pd[0], pd[1], pd[2], all, tol, planes);
@@ -131,7 +150,13 @@ Shaft polygon_shaft(std::span<const Vec3> p, std::span<const Vec3> q, double mar
     Aabb box;
     for (const Vec3& v : p) box.extend(v);
     for (const Vec3& v : q) box.extend(v);
-    return Shaft(box, std::move(planes), margin);
+    out.assign(box, planes, margin);
+}
+
+Shaft polygon_shaft(std::span<const Vec3> p, std::span<const Vec3> q, double margin) {
+    Shaft shaft;
+    polygon_shaft_into(p, q, margin, shaft);
+    return shaft;
 }
 
 Shaft box_shaft(const Aabb& a, const Aabb& b, double margin) {

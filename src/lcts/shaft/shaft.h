@@ -29,6 +29,8 @@ class Shaft {
   public:
     Shaft() = default;
     Shaft(const Aabb& box, std::vector<Plane> planes, double margin);
+    /// Makes this the shaft Shaft(box, planes, margin), reusing its storage.
+    void assign(const Aabb& box, std::span<const Plane> planes, double margin);
 
     const Aabb& box() const { return m_box; }
     std::span<const Plane> planes() const { return m_planes; }
@@ -53,6 +55,10 @@ class Shaft {
 /// planes after removing duplicates). Coplanar polygons give the slab of their
 /// common plane plus the hull's side planes. `margin` as in Shaft.
 Shaft polygon_shaft(std::span<const Vec3> p, std::span<const Vec3> q, double margin);
+/// polygon_shaft written to `out`, reusing its storage and per-thread scratch
+/// (no allocation once warm).
+void polygon_shaft_into(std::span<const Vec3> p, std::span<const Vec3> q, double margin,
+                        Shaft& out);
 
 /// Haines–Wallace box shaft between two boxes: their extent box plus, for every
 /// pair of extremes on different axes where one box is the extreme on one side

@@ -54,8 +54,8 @@ std::optional<VisibilityMethod> parse_method(std::string_view name);
 struct LinkPolygon {
     std::span<const Vec3> vertices;
     std::uint32_t prim = kNoPrimitive;
-    std::span<const Vec3> samples;  ///< at least VisibilityQuery::samples points
-    Vec3d normal = Vec3d::Zero();   ///< unit right-hand normal of `vertices`
+    std::span<const Vec3> samples{};  ///< at least VisibilityQuery::samples points
+    Vec3d normal = Vec3d::Zero();     ///< unit right-hand normal of `vertices`
 };
 
 /// Opaque per-link backend state (e.g. an HLCTS or a shaft candidate list).

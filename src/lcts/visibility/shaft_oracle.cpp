@@ -1,10 +1,12 @@
 #include "lcts/visibility/shaft_oracle.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "lcts/geometry/polygon.h"
 #include "lcts/geometry/primitives.h"
+#include "lcts/geometry/segment_packet.h"
 
 namespace lcts {
 namespace {
@@ -51,6 +53,34 @@ struct BoundaryPlane {
     Plane plane;
 };
 
+// A kd node still to classify, with its cell.
+struct WalkItem {
+    std::uint32_t node;
+    Aabb cell;
+    bool inside;
+};
+
+// Per-thread working storage of a query, reused from link to link so a query
+// allocates nothing once warm (but the state it returns).
+struct Scratch {
+    Shaft shaft;
+    std::vector<WalkItem> stack;
+    std::vector<std::uint32_t> gathered;
+    std::vector<std::uint32_t> stamp;  // per primitive: the walk that gathered it
+    std::uint32_t walk = 0;
+    ShaftCandidates lists;
+    std::vector<BoundaryPlane> boundary;
+    std::vector<Vec3d> corners;
+    std::vector<std::pair<Vec3d, double>> edges;
+    std::vector<Ray> corner_segments;
+    std::vector<SegmentPacket> corner_packets;
+};
+
+Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+}
+
 }  // namespace
 
 ShaftOracle::ShaftOracle(const KdTree& tree, ShaftKind kind)
@@ -68,17 +98,17 @@ ShaftOracle::ShaftOracle(const KdTree& tree, ShaftKind kind)
 ShaftCandidates ShaftOracle::candidates(const LinkPolygon& receiver,
                                         const LinkPolygon& source,
                                         OracleCounters& counters) const {
-    return collect(receiver, source, nullptr, counters);
+    collect(receiver, source, nullptr, counters);
+    return scratch().lists;
 }
 
-ShaftCandidates ShaftOracle::collect(const LinkPolygon& receiver,
-                                     const LinkPolygon& source,
-                                     const ShaftCandidates* parent,
-                                     OracleCounters& counters) const {
+void ShaftOracle::collect(const LinkPolygon& receiver, const LinkPolygon& source,
+                          const ShaftCandidates* parent, OracleCounters& counters) const {
     const Geometry& g = m_tree->geometry();
-    Shaft shaft;
+    Scratch& s = scratch();
+    Shaft& shaft = s.shaft;
     if (m_kind == ShaftKind::Polygon) {
-        shaft = polygon_shaft(receiver.vertices, source.vertices, m_margin);
+        polygon_shaft_into(receiver.vertices, source.vertices, m_margin, shaft);
     } else {
         Aabb a, b;
         for (const Vec3& v : receiver.vertices) a.extend(v);
@@ -87,21 +117,24 @@ ShaftCandidates ShaftOracle::collect(const LinkPolygon& receiver,
     }
 
     // Gather every primitive whose bounds are not outside the shaft: from the
-    // parent's lists, or by classifying kd-tree cells.
-    std::vector<std::uint32_t> gathered;
+    // parent's lists, or by one walk of the kd-tree classifying its cells,
+    // each primitive taken once (the walk's stamp marks it).
+    std::vector<std::uint32_t>& gathered = s.gathered;
+    gathered.clear();
     if (parent != nullptr) {
         gathered = parent->blockers;
         gathered.insert(gathered.end(), parent->boundary.begin(), parent->boundary.end());
     } else {
-        struct Item {
-            std::uint32_t node;
-            Aabb cell;
-            bool inside;
-        };
-        std::vector<Item> stack{{KdTree::root(), m_tree->bounds(), false}};
-        while (!stack.empty()) {
-            const Item item = stack.back();
-            stack.pop_back();
+        if (s.stamp.size() < g.size()) s.stamp.resize(g.size(), 0);
+        if (++s.walk == 0) {  // wrapped: forget every stamp
+            std::fill(s.stamp.begin(), s.stamp.end(), 0);
+            s.walk = 1;
+        }
+        s.stack.clear();
+        s.stack.push_back({KdTree::root(), m_tree->bounds(), false});
+        while (!s.stack.empty()) {
+            const WalkItem item = s.stack.back();
+            s.stack.pop_back();
             ++counters.construction_steps;
             const KdNode& node = m_tree->node(item.node);
             bool inside = item.inside;
@@ -111,21 +144,24 @@ ShaftCandidates ShaftOracle::collect(const LinkPolygon& receiver,
                 inside = side == ShaftSide::Inside;
             }
             if (node.is_leaf()) {
-                for (std::uint32_t p : m_tree->leaf_prims(item.node))
+                for (std::uint32_t p : m_tree->leaf_prims(item.node)) {
+                    if (s.stamp[p] == s.walk) continue;
+                    s.stamp[p] = s.walk;
                     gathered.push_back(p);
+                }
                 continue;
             }
             Aabb left = item.cell, right = item.cell;
             left.hi[node.axis()] = node.split();
             right.lo[node.axis()] = node.split();
-            stack.push_back({node.right_child(), right, inside});
-            stack.push_back({item.node + 1, left, inside});
+            s.stack.push_back({node.right_child(), right, inside});
+            s.stack.push_back({item.node + 1, left, inside});
         }
-        std::sort(gathered.begin(), gathered.end());
-        gathered.erase(std::unique(gathered.begin(), gathered.end()), gathered.end());
     }
 
-    ShaftCandidates out;
+    ShaftCandidates& out = s.lists;
+    out.blockers.clear();
+    out.boundary.clear();
     for (std::uint32_t p : gathered) {
         if (p == receiver.prim || p == source.prim) continue;
         if (shaft.classify(g.bounds(p)) == ShaftSide::Outside) continue;
@@ -145,7 +181,6 @@ ShaftCandidates ShaftOracle::collect(const LinkPolygon& receiver,
         }
         out.blockers.push_back(p);
     }
-    return out;
 }
 
 bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& receiver,
@@ -157,11 +192,15 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& rece
     const Geometry& g = m_tree->geometry();
     Plane plane;
     if (!primitive_plane(g, prim, plane)) return false;
-    std::vector<Vec3d> corners;
+    Scratch& scratch_storage = scratch();
+    std::vector<Vec3d>& corners = scratch_storage.corners;
+    corners.clear();
     if (g.type(prim) == PrimType::Triangle) {
         const Triangle& t = g.triangle(prim);
         const Vec3d v0 = t.v0.cast<double>();
-        corners = {v0, v0 + t.e1.cast<double>(), v0 + t.e2.cast<double>()};
+        corners.push_back(v0);
+        corners.push_back(v0 + t.e1.cast<double>());
+        corners.push_back(v0 + t.e2.cast<double>());
     } else {
         const auto verts = g.polygon_vertices(prim);
         if (!is_convex_polygon(verts, plane.n)) return false;
@@ -179,7 +218,8 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& rece
         for (const Vec3d& v : corners) c += v;
         return Vec3d(c / static_cast<double>(corners.size()));
     }();
-    std::vector<std::pair<Vec3d, double>> edges;
+    std::vector<std::pair<Vec3d, double>>& edges = scratch_storage.edges;
+    edges.clear();
     for (std::size_t i = 0; i < corners.size(); ++i) {
         const Vec3d a = corners[i], b = corners[(i + 1) % corners.size()];
         Vec3d m = plane.n.cross(b - a);
@@ -200,23 +240,48 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& rece
     return true;
 }
 
+bool ShaftOracle::corners_all_blocked(std::uint32_t prim,
+                                      std::span<const SegmentPacket> corners) const {
+    for (const SegmentPacket& packet : corners)
+        if (packet_hits(m_tree->geometry(), prim, packet, packet.lanes()) !=
+            packet.lanes())
+            return false;
+    return true;
+}
+
 VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
                                     OracleCounters& counters) const {
     ++counters.links;
     const auto* parent = dynamic_cast<const ShaftCandidates*>(q.parent);
-    auto state = std::make_shared<ShaftCandidates>(
-        collect(q.receiver, q.source, parent, counters));
-    const std::size_t candidates = state->blockers.size() + state->boundary.size();
+    collect(q.receiver, q.source, parent, counters);
+    Scratch& s = scratch();
+    const ShaftCandidates& lists = s.lists;
+    const std::size_t candidates = lists.blockers.size() + lists.boundary.size();
     counters.state_entries += candidates;
     counters.state_bytes += sizeof(ShaftCandidates) + candidates * sizeof(std::uint32_t);
     VisibilityAnswer answer;
-    if (q.want_state) answer.state = state;
+    if (q.want_state) answer.state = std::make_shared<ShaftCandidates>(lists);
     if (q.samples <= 0) {
         ++counters.links_without_rays;
         return answer;
     }
-    for (std::uint32_t p : state->blockers) {
-        if (blocks_whole_shaft(p, q.receiver, q.source)) {
+    // A convex blocker spanning the whole shaft: its corner segments are all
+    // blocked by it (a cheap packet test) and the exact test confirms it.
+    if (!lists.blockers.empty()) {
+        std::vector<Ray>& corner = s.corner_segments;
+        corner.clear();
+        for (const Vec3& r : q.receiver.vertices)
+            for (const Vec3& v : q.source.vertices)
+                corner.push_back(Ray{r, v - r, 0.0f, 1.0f});
+        s.corner_packets.resize((corner.size() + SegmentPacket::kWidth - 1) /
+                                SegmentPacket::kWidth);
+        for (std::size_t k = 0; k < s.corner_packets.size(); ++k)
+            s.corner_packets[k].load(
+                std::span<const Ray>(corner).subspan(k * SegmentPacket::kWidth));
+    }
+    for (std::uint32_t p : lists.blockers) {
+        if (corners_all_blocked(p, s.corner_packets) &&
+            blocks_whole_shaft(p, q.receiver, q.source)) {
             ++counters.links_without_rays;
             answer.visibility = 0.0f;
             return answer;
@@ -224,8 +289,9 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
     }
 
     const Geometry& g = m_tree->geometry();
-    std::vector<BoundaryPlane> boundary;
-    for (std::uint32_t p : state->boundary) {
+    std::vector<BoundaryPlane>& boundary = s.boundary;
+    boundary.clear();
+    for (std::uint32_t p : lists.boundary) {
         BoundaryPlane b{p, {}};
         primitive_plane(g, p, b.plane);
         double rlo, rhi, slo, shi;
@@ -242,36 +308,42 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
         boundary.push_back(b);
     }
     // No candidate can meet a segment: fully visible without casting.
-    if (state->blockers.empty() && boundary.empty()) {
+    if (lists.blockers.empty() && boundary.empty()) {
         ++counters.links_without_rays;
         return answer;
     }
 
+    // The samples, eight at a time: each candidate is tested against the
+    // lanes not yet blocked, in the order a per-segment loop would test them.
     const LinkSamples samples = link_samples(q);
-    for (std::size_t i = 0; i < samples.segments.size(); ++i) {
-        const Ray& ray = samples.segments[i];
-        bool blocked = false;
-        float t;
-        for (std::uint32_t p : state->blockers) {
-            ++counters.intersections;
-            if (g.intersect(p, ray, t)) {
-                blocked = true;
-                break;
-            }
+    const std::size_t n = samples.segments.size();
+    for (std::size_t first = 0; first < n; first += SegmentPacket::kWidth) {
+        SegmentPacket packet;
+        packet.load(samples.segments.subspan(first));
+        std::uint32_t open = packet.lanes();
+        for (std::uint32_t p : lists.blockers) {
+            counters.intersections += static_cast<std::uint64_t>(std::popcount(open));
+            open &= ~packet_hits(g, p, packet, open);
+            if (open == 0) break;
         }
-        if (!blocked) {
-            const Vec3d a = ray.org.cast<double>(), b = ray.at(1.0f).cast<double>();
-            for (const BoundaryPlane& bp : boundary) {
-                if (bp.plane.distance(a) > m_margin && bp.plane.distance(b) > m_margin)
-                    continue;
-                ++counters.intersections;
-                if (g.intersect(bp.prim, ray, t)) {
-                    blocked = true;
-                    break;
-                }
+        for (const BoundaryPlane& bp : boundary) {
+            if (open == 0) break;
+            // Only segments with an end point within the margin of the plane.
+            std::uint32_t near = 0;
+            for (int i = 0; i < packet.count; ++i) {
+                if ((open >> i & 1u) == 0) continue;
+                const Ray& ray = samples.segments[first + static_cast<std::size_t>(i)];
+                const Vec3d a = ray.org.cast<double>(), b = ray.at(1.0f).cast<double>();
+                if (bp.plane.distance(a) <= m_margin || bp.plane.distance(b) <= m_margin)
+                    near |= 1u << i;
             }
+            if (near == 0) continue;
+            counters.intersections += static_cast<std::uint64_t>(std::popcount(near));
+            open &= ~packet_hits(g, bp.prim, packet, near);
         }
-        samples.blocked[i] = blocked ? 1 : 0;
+        for (int i = 0; i < packet.count; ++i)
+            samples.blocked[first + static_cast<std::size_t>(i)] =
+                (open >> i & 1u) ? 0 : 1;
     }
     counters.rays += static_cast<std::uint64_t>(q.samples);
     answer.visibility = weighted_visibility(samples.weight, samples.blocked);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lcts/geometry/segment_packet.h"
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/shaft/shaft.h"
 #include "lcts/visibility/oracle.h"
@@ -52,9 +53,13 @@ class ShaftOracle final : public VisibilityOracle {
                                OracleCounters& counters) const;
 
   private:
-    ShaftCandidates collect(const LinkPolygon& receiver, const LinkPolygon& source,
-                            const ShaftCandidates* parent,
-                            OracleCounters& counters) const;
+    // The link's candidate lists, into this thread's scratch lists.
+    void collect(const LinkPolygon& receiver, const LinkPolygon& source,
+                 const ShaftCandidates* parent, OracleCounters& counters) const;
+    // Every corner-to-corner segment (in `corners`) meets `prim`: the cheap
+    // first test of a blocker spanning the shaft.
+    bool corners_all_blocked(std::uint32_t prim,
+                             std::span<const SegmentPacket> corners) const;
     bool blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& receiver,
                             const LinkPolygon& source) const;
 
