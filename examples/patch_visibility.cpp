@@ -64,11 +64,11 @@ int main(int argc, char** argv) {
                             b = find_patch(scene, argv[3]);
         const std::vector<lcts::Vec3> pa = corners(scene.geometry, a);
         const std::vector<lcts::Vec3> pb = corners(scene.geometry, b);
-        const lcts::SampledPolygon sa(pa, a, samples, 1), sb(pb, b, samples, 2);
         lcts::VisibilityQuery query;
-        query.receiver = sa.link();
-        query.source = sb.link();
+        query.receiver = {pa, a};
+        query.source = {pb, b};
         query.samples = samples;
+        query.seed = 1;
         lcts::OracleCounters counters;
         const lcts::VisibilityAnswer answer = oracle->query(query, counters);
         std::printf("visibility %s -> %s: %.6f (%s, %llu rays cast)\n", argv[2], argv[3],

@@ -1,6 +1,5 @@
 #include "radiosity/elements.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace radiosity {
@@ -41,17 +40,6 @@ void finish_element(const Solution& sol, Element& e) {
     }
 }
 
-// Appends the visibility sample points and unit normal of `e`, the next
-// element: a pattern of its own, seeded by its key.
-void add_samples(Solution& sol, const Element& e) {
-    const auto n = static_cast<std::size_t>(sol.samples_per_element);
-    const std::size_t first = sol.sample_points.size();
-    sol.sample_points.resize(first + n);
-    lcts::polygon_sample_points(e.corners(), mix_keys(e.key, 0x5a3c0ffee1234567ull),
-                                std::span<Vec3>(sol.sample_points).subspan(first, n));
-    sol.sample_normals.push_back(lcts::polygon_unit_normal(e.corners()));
-}
-
 }  // namespace
 
 std::uint64_t mix_keys(std::uint64_t a, std::uint64_t b) {
@@ -59,9 +47,8 @@ std::uint64_t mix_keys(std::uint64_t a, std::uint64_t b) {
     return lcts::splitmix64(s);
 }
 
-void make_root_elements(Solution& sol, int samples) {
+void make_root_elements(Solution& sol) {
     constexpr std::uint32_t one = 1u << Element::kParamBits;
-    sol.samples_per_element = std::max(0, samples);
     sol.elements.reserve(sol.patches.size() * 8);
     for (std::uint32_t i = 0; i < sol.patches.size(); ++i) {
         const InputPatch& p = sol.patches[i];
@@ -78,7 +65,6 @@ void make_root_elements(Solution& sol, int samples) {
         finish_element(sol, e);
         e.area = static_cast<float>(p.area);
         e.radiosity = p.emission;
-        add_samples(sol, e);
         sol.elements.push_back(e);
     }
 }
@@ -127,22 +113,8 @@ void subdivide_element(Solution& sol, std::uint32_t id) {
         finish_element(sol, e);
         e.radiosity = parent.radiosity;
         e.irradiance = parent.irradiance;
-        add_samples(sol, e);
         sol.elements.push_back(e);
     }
-}
-
-lcts::LinkPolygon link_polygon(const Solution& sol, std::uint32_t id) {
-    const Element& e = sol.elements[id];
-    const auto n = static_cast<std::size_t>(sol.samples_per_element);
-    return {e.corners(), sol.patches[e.patch].prim,
-            std::span<const Vec3>(sol.sample_points).subspan(id * n, n),
-            sol.sample_normals[id]};
-}
-
-std::size_t element_bytes(const Solution& sol) {
-    return sizeof(Element) + sizeof(Vec3d) +
-           static_cast<std::size_t>(sol.samples_per_element) * sizeof(Vec3);
 }
 
 std::vector<std::uint32_t> Solution::leaves() const {

@@ -14,21 +14,12 @@ namespace radiosity {
 std::uint64_t mix_keys(std::uint64_t a, std::uint64_t b);
 
 /// Appends one root element per patch of `sol` (element i is the root of patch
-/// i), each with the patch's area and its emission as radiosity, and sets
-/// `sol.samples_per_element` to `samples` (>= 0): every element made from here
-/// on gets that many visibility sample points.
-void make_root_elements(Solution& sol, int samples);
+/// i), each with the patch's area and its emission as radiosity.
+void make_root_elements(Solution& sol);
 
 /// Splits leaf element `id` into four children appended to `sol.elements`;
 /// they inherit the parent's radiosity and irradiance. Invalidates references
 /// into `sol.elements`.
 void subdivide_element(Solution& sol, std::uint32_t id);
-
-/// Element `id` as one end of a link: its corners, its patch's primitive, its
-/// sample points and normal (valid until elements are added).
-lcts::LinkPolygon link_polygon(const Solution& sol, std::uint32_t id);
-
-/// Bytes an element takes with its sample points.
-std::size_t element_bytes(const Solution& sol);
 
 }  // namespace radiosity

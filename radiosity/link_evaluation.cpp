@@ -58,9 +58,10 @@ EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
         return out;
     }
     lcts::VisibilityQuery q;
-    q.receiver = link_polygon(m_sol, r);
-    q.source = link_polygon(m_sol, s);
+    q.receiver = {er.corners(), pr.prim};
+    q.source = {es.corners(), ps.prim};
     q.samples = m_params.rays;
+    q.seed = seed;
     q.parent = parent;
     // Only a link that can still be refined needs its oracle state (the BF
     // rule subdivides the larger element, and only above the minimum area).

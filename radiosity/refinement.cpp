@@ -62,7 +62,7 @@ double Refinement::estimated_bytes() const {
             for (const lcts::OracleStatePtr& s : m_states[r]) held += s != nullptr;
     }
     const double base = sizeof(Link) + sizeof(lcts::OracleStatePtr);
-    return static_cast<double>(m_sol.elements.size() * element_bytes(m_sol)) +
+    return static_cast<double>(m_sol.elements.size()) * sizeof(Element) +
            static_cast<double>(links) * base +
            static_cast<double>(held) * (link_bytes() - base);
 }
@@ -190,7 +190,7 @@ bool Refinement::round() {
             for (std::uint8_t x : d) refined += x != kKeep;
         for (std::size_t i = 0; i < before; ++i) splits += split[i] != 0 && el[i].leaf();
         const double growth = 4.0 * static_cast<double>(refined) * link_bytes() +
-                              4.0 * static_cast<double>(splits * element_bytes(m_sol));
+                              4.0 * static_cast<double>(splits) * sizeof(Element);
         if (estimated_bytes() + growth > static_cast<double>(m_params.max_memory)) {
             m_budget_reached = true;
             return false;

@@ -38,7 +38,7 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
         lcts::make_visibility_oracle(params.visibility, scene.geometry, tree);
     st.seconds_setup = clock.seconds();
 
-    make_root_elements(sol, params.rays);
+    make_root_elements(sol);
     LinkEvaluator evaluator(sol, params, *oracle, min_area, plane_tol);
     Refinement refinement(sol, params, evaluator, power, min_area, floor);
     if (params.max_memory > 0) {

@@ -5,8 +5,7 @@
 // interleaved with Jacobi gathering and area-weighted push–pull, RGB.
 //
 // Determinism: element ids are assigned in a sequential phase in index order,
-// every element's visibility samples are seeded from its key and every link's
-// form-factor points from its two elements' keys, and every float
+// every link's samples are seeded from its two elements' keys, and every float
 // sum runs in a fixed order inside one element's task, so the solution is
 // bit-identical for any thread count.
 
@@ -135,12 +134,6 @@ struct Solution {
     std::vector<InputPatch> patches;
     std::vector<Element> elements;
     std::vector<std::vector<Link>> links;  ///< indexed by receiver element
-    /// Visibility sample points, samples_per_element per element (element i's
-    /// from i · samples_per_element), and each element's unit normal: made with
-    /// the element (elements.h) and shared by all its links.
-    int samples_per_element = 0;
-    std::vector<lcts::Vec3> sample_points;
-    std::vector<lcts::Vec3d> sample_normals;
     SolveStats stats;
     double total_area = 0.0;
 

@@ -100,11 +100,11 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
         }
         return v;
     };
-    const SampledPolygon rsp(r, rprim, samples, seed), ssp(s, sprim, samples, ~seed);
     VisibilityQuery q;
-    q.receiver = rsp.link();
-    q.source = ssp.link();
+    q.receiver = {r, rprim};
+    q.source = {s, sprim};
     q.samples = samples;
+    q.seed = seed;
     OracleCounters c;
     const float expected = kd_answer(q, "link");
     compared.visible += expected == 1.0f;
@@ -123,10 +123,9 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
     ++compared.queries;
     for (int child = 0; child < 4; ++child) {
         const Quad rc = quadrant(r, child);
-        const std::uint64_t child_seed = seed * 4 + child + 1;
-        const SampledPolygon rcp(rc, rprim, samples, child_seed);
         VisibilityQuery cq = q;
-        cq.receiver = rcp.link();
+        cq.receiver = {rc, rprim};
+        cq.seed = seed * 4 + child + 1;
         const float child_expected = kd_answer(cq, "child");
         EXPECT_EQ(o.rope.query(cq, c).visibility, child_expected)
             << "rope child, seed " << seed;
@@ -147,9 +146,9 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
         // now mix shared and new histories).
         for (int g = 0; g < 4; ++g) {
             const Quad sc = quadrant(s, g);
-            const SampledPolygon scp(sc, sprim, samples, child_seed * 4 + g + 1);
             VisibilityQuery gq = cq;
-            gq.source = scp.link();
+            gq.source = {sc, sprim};
+            gq.seed = cq.seed * 4 + g + 1;
             gq.parent = nullptr;
             const float grand_expected = kd_answer(gq, "grandchild");
             EXPECT_EQ(o.rope.query(gq, c).visibility, grand_expected)
@@ -241,10 +240,9 @@ TEST(VisibilityOracles, SiblingsTraceSharedBoundarySegmentsOnce) {
     const HlctsOracle hlcts(tree);
     const auto r = scene.geometry.polygon_vertices(quads[0]);
     const auto s = scene.geometry.polygon_vertices(quads[1]);
-    const SampledPolygon rp(r, quads[0], 16, 1), sp(s, quads[1], 16, 2);
     VisibilityQuery q;
-    q.receiver = rp.link();
-    q.source = sp.link();
+    q.receiver = {r, quads[0]};
+    q.source = {s, quads[1]};
     q.samples = 16;
     OracleCounters parent_counters;
     const VisibilityAnswer parent = hlcts.query(q, parent_counters);
@@ -252,9 +250,9 @@ TEST(VisibilityOracles, SiblingsTraceSharedBoundarySegmentsOnce) {
     OracleCounters children;
     for (int child = 0; child < 4; ++child) {
         const Quad rc = quadrant(r, child);
-        const SampledPolygon rcp(rc, quads[0], 16, static_cast<std::uint64_t>(child) + 3);
         VisibilityQuery cq = q;
-        cq.receiver = rcp.link();
+        cq.receiver = {rc, quads[0]};
+        cq.seed = static_cast<std::uint64_t>(child) + 1;
         OracleCounters c;
         const float expected = kd.query(cq, c).visibility;
         cq.parent = parent.state.get();
@@ -389,10 +387,9 @@ TEST(VisibilityOracles, DegenerateShafts) {
         check_link(o, floor, fp, wall, wp, i, 16, compared);
     }
     // The full blocker decides the floor–ceiling link without casting.
-    const SampledPolygon floor_s(floor, fp, 64, 1), ceiling_s(ceiling, cp, 64, 2);
     VisibilityQuery q;
-    q.receiver = floor_s.link();
-    q.source = ceiling_s.link();
+    q.receiver = {floor, fp};
+    q.source = {ceiling, cp};
     q.samples = 64;
     OracleCounters c;
     EXPECT_EQ(o.shaft_poly.query(q, c).visibility, 0.0f);
@@ -404,11 +401,9 @@ TEST(VisibilityOracles, DegenerateShafts) {
     const Oracles open(open_tree);
     const Quad inner_floor = sub_quad(floor, 0.25f, 0.75f, 0.25f, 0.75f);
     const Quad inner_ceiling = sub_quad(ceiling, 0.25f, 0.75f, 0.25f, 0.75f);
-    const SampledPolygon inner_floor_s(inner_floor, fp, 64, 3);
-    const SampledPolygon inner_ceiling_s(inner_ceiling, cp, 64, 4);
     VisibilityQuery inner = q;
-    inner.receiver = inner_floor_s.link();
-    inner.source = inner_ceiling_s.link();
+    inner.receiver = {inner_floor, fp};
+    inner.source = {inner_ceiling, cp};
     OracleCounters c2;
     EXPECT_EQ(open.shaft_poly.query(inner, c2).visibility, 1.0f);
     EXPECT_EQ(c2.rays, 0u);

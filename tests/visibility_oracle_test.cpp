@@ -43,14 +43,14 @@ TEST(VisibilityOracle, BackendsMatchBruteForceOnTheSameSegments) {
         const auto em = make_visibility_oracle(VisibilityMethod::Embree, g, &tree);
         const auto rv = g.polygon_vertices(recv);
         const auto sv = g.polygon_vertices(src);
-        const SampledPolygon rp(rv, recv, 64, seed * 7919u), sp(sv, src, 64, seed);
         VisibilityQuery q;
-        q.receiver = rp.link();
-        q.source = sp.link();
+        q.receiver = {rv, recv};
+        q.source = {sv, src};
         q.samples = 64;
+        q.seed = seed * 7919u;
         std::vector<Ray> segs(64);
         std::vector<double> weight(64);
-        link_segments(q.receiver, q.source, 64, segs);
+        link_segments(q.receiver, q.source, 64, q.seed, segs);
         segment_weights(q.receiver, q.source, segs, weight);
         IgnorePrims ignore;
         ignore.ids = {recv, src};
@@ -82,9 +82,7 @@ TEST(VisibilityOracle, SegmentsWeighTheirFormFactorKernel) {
     const std::vector<Vec3> recv{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
     const std::vector<Vec3> down{{0, 0, 1}, {0, 1, 1}, {1, 1, 1}, {1, 0, 1}};
     const std::vector<Vec3> up{{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-    const LinkPolygon r{recv, 0, {}, polygon_unit_normal(recv)};
-    const LinkPolygon s{down, 1, {}, polygon_unit_normal(down)};
-    const LinkPolygon away{up, 2, {}, polygon_unit_normal(up)};
+    const LinkPolygon r{recv, 0}, s{down, 1}, away{up, 2};
     const std::vector<Ray> segs{Ray{{0.5f, 0.5f, 0}, {0, 0, 1}, 0, 1},
                                 Ray{{0, 0.5f, 0}, {1, 0, 1}, 0, 1}};
     std::vector<double> w(2);
@@ -122,13 +120,13 @@ TEST(VisibilityOracle, SamplesBehindTheReceiverDoNotCountAsBlocked) {
     const KdTree tree(g, KdBuildParams::standard());
     // The floor under and behind the block: x in [-2, 1], beside it x in [1, 2].
     const std::vector<Vec3> strip{{-2, 0, 0}, {-2, 0, 1}, {2, 0, 1}, {2, 0, 0}};
-    const SampledPolygon fp(face, face_id, 64, 11), sp(strip, floor_id, 64, 12);
     VisibilityQuery q;
-    q.receiver = fp.link();
-    q.source = sp.link();
+    q.receiver = {face, face_id};
+    q.source = {strip, floor_id};
     q.samples = 64;
+    q.seed = 11;
     std::vector<Ray> segs(64);
-    link_segments(q.receiver, q.source, 64, segs);
+    link_segments(q.receiver, q.source, 64, q.seed, segs);
     // The case the weights are for: many segments end behind the face and
     // some of those pass through the block's far side.
     IgnorePrims ignore;
@@ -154,12 +152,11 @@ TEST(VisibilityOracle, SamplePatternIsReproducibleAndInsideThePolygons) {
     const std::vector<Vec3> tri{{0, 0, 0}, {2, 0, 0}, {0, 1, 0}};
     const std::vector<Vec3> hex{{0, 0, 1}, {1, 0, 1}, {1.5f, 1, 1},
                                 {1, 2, 1}, {0, 2, 1}, {-0.5f, 1, 1}};
-    const SampledPolygon a(tri, 0, 33, 42), b(hex, 1, 33, 7), a2(tri, 0, 33, 42);
-    const SampledPolygon other(tri, 0, 33, 43);
+    const LinkPolygon a{tri, 0}, b{hex, 1};
     std::vector<Ray> s1(33), s2(33), s3(33);
-    link_segments(a.link(), b.link(), 33, s1);
-    link_segments(a2.link(), b.link(), 33, s2);
-    link_segments(other.link(), b.link(), 33, s3);
+    link_segments(a, b, 33, 42, s1);
+    link_segments(a, b, 33, 42, s2);
+    link_segments(a, b, 33, 43, s3);
     int differ = 0;
     for (int i = 0; i < 33; ++i) {
         EXPECT_EQ(s1[i].org, s2[i].org);
@@ -175,43 +172,38 @@ TEST(VisibilityOracle, SamplePatternIsReproducibleAndInsideThePolygons) {
     }
     EXPECT_GT(differ, 30);
     // Uniform by area over the hexagon: mean of many points near its centroid.
-    const SampledPolygon a_many(tri, 0, 4096, 5), b_many(hex, 1, 4096, 6);
     std::vector<Ray> many(4096);
-    link_segments(a_many.link(), b_many.link(), 4096, many);
+    link_segments(a, b, 4096, 5, many);
     Vec3 mean = Vec3::Zero();
     for (const Ray& r : many) mean += r.at(1.0f) / 4096.0f;
     EXPECT_NEAR(mean.x(), 0.5f, 0.01f);
     EXPECT_NEAR(mean.y(), 1.0f, 0.01f);
 }
 
-// The sample points of a polygon scaled by 1e10 are the scaled points (to
-// float rounding): no area or weight overflows at large coordinates.
+// The segments of a link scaled by 1e10 are the scaled segments (to float
+// rounding) and weigh alike: no fan area or kernel weight overflows.
 TEST(VisibilityOracle, SamplePatternIsScaleSafe) {
     const std::vector<Vec3> quad{{0, 0, 0}, {3, 0, 0}, {2.5f, 1, 0}, {0.5f, 2, 0}};
-    std::vector<Vec3> big;
-    for (const Vec3& v : quad) big.push_back(1e10f * v);
-    const SampledPolygon a(quad, 0, 64, 9), b(big, 0, 64, 9);
-    for (int i = 0; i < 64; ++i) {
-        ASSERT_TRUE(b.samples[i].allFinite()) << i;
-        EXPECT_NEAR(b.samples[i].x() / 1e10f, a.samples[i].x(), 1e-5f) << i;
-        EXPECT_NEAR(b.samples[i].y() / 1e10f, a.samples[i].y(), 1e-5f) << i;
-    }
-    EXPECT_EQ(a.normal, b.normal);
-    // Weights of the same link at both scales: proportional, hence the same
-    // visibility for the same blocked flags.
     const std::vector<Vec3> top{{0, 0, 1}, {0, 2, 1}, {3, 2, 1}, {3, 0, 1}};
-    std::vector<Vec3> big_top;
+    std::vector<Vec3> big_quad, big_top;
+    for (const Vec3& v : quad) big_quad.push_back(1e10f * v);
     for (const Vec3& v : top) big_top.push_back(1e10f * v);
-    const SampledPolygon t(top, 1, 64, 3), bt(big_top, 1, 64, 3);
+    const LinkPolygon a{quad, 0}, b{top, 1}, big_a{big_quad, 0}, big_b{big_top, 1};
     std::vector<Ray> s1(64), s2(64);
     std::vector<double> w1(64), w2(64);
-    link_segments(a.link(), t.link(), 64, s1);
-    link_segments(b.link(), bt.link(), 64, s2);
-    segment_weights(a.link(), t.link(), s1, w1);
-    segment_weights(b.link(), bt.link(), s2, w2);
+    link_segments(a, b, 64, 9, s1);
+    link_segments(big_a, big_b, 64, 9, s2);
+    segment_weights(a, b, s1, w1);
+    segment_weights(big_a, big_b, s2, w2);
     std::vector<std::uint8_t> blocked(64, 0);
     for (int i = 0; i < 64; i += 3) blocked[i] = 1;
-    for (int i = 0; i < 64; ++i) ASSERT_TRUE(std::isfinite(w2[i]) && w2[i] > 0.0) << i;
+    for (int i = 0; i < 64; ++i) {
+        ASSERT_TRUE(s2[i].org.allFinite() && s2[i].dir.allFinite()) << i;
+        EXPECT_NEAR(s2[i].org.x() / 1e10f, s1[i].org.x(), 1e-5f) << i;
+        EXPECT_NEAR(s2[i].org.y() / 1e10f, s1[i].org.y(), 1e-5f) << i;
+        EXPECT_NEAR(s2[i].at(1.0f).x() / 1e10f, s1[i].at(1.0f).x(), 1e-5f) << i;
+        ASSERT_TRUE(std::isfinite(w2[i]) && w2[i] > 0.0) << i;
+    }
     EXPECT_NEAR(weighted_visibility(w1, blocked), weighted_visibility(w2, blocked), 1e-5);
 }
 

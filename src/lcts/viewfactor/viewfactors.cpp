@@ -20,7 +20,6 @@ struct Poly {
     std::vector<Vec3> f;
     std::vector<Vec3d> d;
     std::uint32_t prim = kNoPrimitive;
-    Vec3d normal = Vec3d::Zero();  // unit normal of `f`
     double area = 0.0;
 };
 
@@ -34,7 +33,6 @@ Poly make_poly(std::vector<Vec3d> d, std::uint32_t prim) {
     c /= static_cast<double>(d.size());
     p.f.reserve(d.size());
     for (const Vec3d& v : d) p.f.push_back((c + (1.0 - 1e-5) * (v - c)).cast<float>());
-    p.normal = polygon_unit_normal(p.f);
     p.area = polygon_area(d);
     p.d = std::move(d);
     p.prim = prim;
@@ -101,21 +99,11 @@ class Refiner {
     void refine(const Poly& r, const Poly& s, double g, double budget, int depth,
                 const OracleState* parent, std::uint64_t seed, PairResult& out,
                 Work& work) const {
-        // Sample points of both polygons for the query's count, drawn afresh
-        // from a per-query seed (a pair's polygons are split differently in
-        // every pair, so there is no element to keep them with).
-        std::vector<Vec3> r_samples, s_samples;
         VisibilityQuery q;
-        auto draw_samples = [&](std::uint64_t query_seed) {
-            r_samples.resize(static_cast<std::size_t>(q.samples));
-            s_samples.resize(static_cast<std::size_t>(q.samples));
-            polygon_sample_points(r.f, splitmix64(query_seed), r_samples);
-            polygon_sample_points(s.f, splitmix64(query_seed), s_samples);
-            q.receiver = {r.f, r.prim, r_samples, r.normal};
-            q.source = {s.f, s.prim, s_samples, s.normal};
-        };
+        q.receiver = {r.f, r.prim};
+        q.source = {s.f, s.prim};
         q.samples = m_params.rays;
-        draw_samples(seed);
+        q.seed = seed;
         q.parent = parent;
         q.want_state = depth < m_params.max_depth;
         VisibilityAnswer a;
@@ -160,7 +148,6 @@ class Refiner {
             bound = g * std::sqrt(var / n);
             if (partial || bound <= budget || q.samples >= 4 * m_params.rays) break;
             q.samples *= 4;
-            draw_samples(seed);
         }
         if (depth >= m_params.max_depth) {
             out.visible += g * v;
@@ -172,7 +159,7 @@ class Refiner {
             // The samples that chose to stop here would bias the estimate
             // toward uniform answers: estimate the leaf from fresh samples.
             std::uint64_t fresh = seed ^ 0x5bd1e995u;
-            draw_samples(splitmix64(fresh));
+            q.seed = splitmix64(fresh);
             q.parent = a.state.get();
             q.want_state = false;
             OracleCounters c2;

@@ -1,6 +1,7 @@
 #include "lcts/visibility/oracle.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -44,83 +45,91 @@ std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method
     throw std::invalid_argument("make_visibility_oracle: unknown method");
 }
 
-void polygon_sample_points(std::span<const Vec3> vertices, std::uint64_t seed,
-                           std::span<Vec3> out) {
-    const std::size_t n = out.size(), m = vertices.size();
-    if (n == 0) return;
-    constexpr double kPhi = 0.6180339887498949;  // golden ratio − 1
-    constexpr double kBelowOne = 0.99999994;     // largest float below 1
-    std::uint64_t state = seed;
-    const double shift_x = uniform_float(state), shift_y = uniform_float(state);
-    // Fan triangles (v0, v_k, v_k+1) and their areas, in double: a float cross
-    // product overflows for scenes of large coordinates.
-    const Vec3d v0 = vertices[0].cast<double>();
-    thread_local std::vector<double> area;
-    area.assign(m - 1, 0.0);
-    double total = 0.0;
-    for (std::size_t k = 1; k + 1 < m; ++k) {
-        const Vec3d a = vertices[k].cast<double>() - v0;
-        const Vec3d b = vertices[k + 1].cast<double>() - v0;
-        area[k] = a.cross(b).norm();
-        total += area[k];
-    }
-    auto frac = [](double x) { return x - std::floor(x); };
-    for (std::size_t i = 0; i < n; ++i) {
-        const double di = static_cast<double>(i);
-        double x =
-            std::min(frac((di + 0.5) / static_cast<double>(n) + shift_x), kBelowOne);
-        const double y = std::min(frac(di * kPhi + shift_y), kBelowOne);
-        // Choose the fan triangle by area and rescale x within it.
-        std::size_t k = 1;
-        if (m > 3) {
-            const double target = x * total;
-            double acc = 0.0;
-            for (; k + 2 < m; ++k) {
-                if (acc + area[k] > target) break;
-                acc += area[k];
-            }
-            x = area[k] > 0.0 ? std::clamp((target - acc) / area[k], 0.0, 1.0) : 0.5;
+namespace {
+
+// Uniform points of one convex polygon by area, its fan triangles (v0, v_k,
+// v_k+1) and their areas computed once, in double: a float cross product
+// overflows for scenes of large coordinates, and per-point recomputation was
+// most of a link's fixed cost.
+class FanSampler {
+  public:
+    explicit FanSampler(std::span<const Vec3> vertices) : m_vertices(vertices) {
+        const Vec3d v0 = vertices[0].cast<double>();
+        const std::size_t n = vertices.size();
+        if (n > m_small.size()) m_large.resize(n);
+        m_area = n > m_small.size() ? m_large.data() : m_small.data();
+        for (std::size_t k = 1; k + 1 < n; ++k) {
+            m_area[k] = (vertices[k].cast<double>() - v0)
+                            .cross(vertices[k + 1].cast<double>() - v0)
+                            .norm();
+            m_total += m_area[k];
         }
-        // Uniform point in the triangle (v0, v_k, v_k+1).
-        const double s = std::sqrt(x);
-        const Vec3d a = vertices[k].cast<double>(), b = vertices[k + 1].cast<double>();
-        out[i] = ((1.0 - s) * v0 + s * ((1.0 - y) * a + y * b)).cast<float>();
     }
-}
 
-Vec3d polygon_unit_normal(std::span<const Vec3> vertices) {
-    const Vec3d n = newell_normal(vertices);
-    const double len = n.norm();
-    return len > 0.0 ? Vec3d(n / len) : Vec3d::Zero();
-}
+    // The point at unit-square coordinates (u, v) in [0,1)²: u picks a fan
+    // triangle by area and is rescaled, then (u', v) map uniformly onto it.
+    Vec3 point(double u, double v) const {
+        const std::size_t n = m_vertices.size();
+        std::size_t k = 1;
+        if (n > 3) {
+            const double target = u * m_total;
+            double acc = 0.0;
+            for (; k + 2 < n; ++k) {
+                if (acc + m_area[k] > target) break;
+                acc += m_area[k];
+            }
+            u = m_area[k] > 0.0 ? std::clamp((target - acc) / m_area[k], 0.0, 1.0) : 0.5;
+        }
+        const double s = std::sqrt(u);
+        const Vec3d v0 = m_vertices[0].cast<double>();
+        const Vec3d a = m_vertices[k].cast<double>(),
+                    b = m_vertices[k + 1].cast<double>();
+        return ((1.0 - s) * v0 + s * ((1.0 - v) * a + v * b)).cast<float>();
+    }
 
-SampledPolygon::SampledPolygon(std::span<const Vec3> vertices_, std::uint32_t prim_,
-                               int n, std::uint64_t seed)
-    : vertices(vertices_.begin(), vertices_.end()),
-      samples(static_cast<std::size_t>(std::max(0, n))),
-      prim(prim_),
-      normal(polygon_unit_normal(vertices_)) {
-    polygon_sample_points(vertices, seed, samples);
+  private:
+    std::span<const Vec3> m_vertices;
+    // m_area[k]: twice the area of fan triangle k; inline for small polygons.
+    std::array<double, 16> m_small{};
+    std::vector<double> m_large;
+    double* m_area = nullptr;
+    double m_total = 0.0;
+};
+
+}  // namespace
+
+Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v) {
+    return FanSampler(vertices).point(u, v);
 }
 
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
-                   std::span<Ray> out) {
+                   std::uint64_t seed, std::span<Ray> out) {
     if (n <= 0) return;
+    constexpr double kPhi = 0.6180339887498949;  // golden ratio − 1
+    std::uint64_t state = seed;
+    const double shift[4] = {uniform_float(state), uniform_float(state),
+                             uniform_float(state), uniform_float(state)};
     // Multiplier p coprime to n, near 0.38·n, decorrelates the pairing.
     const auto un = static_cast<std::uint64_t>(n);
     std::uint64_t p = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.382 * n));
     while (std::gcd(p, un) != 1) ++p;
+    auto frac = [](double x) { return static_cast<float>(x - std::floor(x)); };
+    const FanSampler r(receiver.vertices), s(source.vertices);
     for (std::uint64_t i = 0; i < un; ++i) {
-        const Vec3& a = receiver.samples[i];
-        const Vec3& b = source.samples[(i * p) % un];
+        const std::uint64_t j = (i * p) % un;
+        const double di = static_cast<double>(i), dj = static_cast<double>(j);
+        const Vec3 a = r.point(std::min(frac((di + 0.5) / n + shift[0]), 0.99999994f),
+                               std::min(frac(di * kPhi + shift[1]), 0.99999994f));
+        const Vec3 b = s.point(std::min(frac((dj + 0.5) / n + shift[2]), 0.99999994f),
+                               std::min(frac(dj * kPhi + shift[3]), 0.99999994f));
         out[i] = Ray{a, b - a, 0.0f, 1.0f};
     }
 }
 
 void segment_weights(const LinkPolygon& receiver, const LinkPolygon& source,
                      std::span<const Ray> segments, std::span<double> weight) {
-    const Vec3d& nr = receiver.normal;
-    const Vec3d& ns = source.normal;
+    const Vec3d nr = newell_normal(receiver.vertices).normalized();
+    const Vec3d ns = newell_normal(source.vertices).normalized();
     for (std::size_t i = 0; i < segments.size(); ++i) {
         const Vec3d d = segments[i].dir.cast<double>();  // receiver → source
         const double cr = nr.dot(d), cs = -ns.dot(d), r2 = d.squaredNorm();
@@ -152,7 +161,7 @@ LinkSamples link_samples(const VisibilityQuery& q) {
     segments.resize(n);
     weight.resize(n);
     blocked.assign(n, 0);
-    link_segments(q.receiver, q.source, q.samples, segments);
+    link_segments(q.receiver, q.source, q.samples, q.seed, segments);
     segment_weights(q.receiver, q.source, segments, weight);
     return {segments, weight, blocked};
 }

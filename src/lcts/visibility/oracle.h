@@ -47,15 +47,11 @@ std::string_view method_name(VisibilityMethod method);
 std::optional<VisibilityMethod> parse_method(std::string_view name);
 
 /// One end of a link: a convex planar polygon (3 or more vertices, in order,
-/// non-zero area) lying on scene primitive `prim`, with its sample points and
-/// unit normal, computed once per polygon (polygon_sample_points,
-/// polygon_unit_normal) and shared by all its links. Segment queries ignore
-/// `prim` by id (no epsilon offsets). The spans must outlive the query.
+/// non-zero area) lying on scene primitive `prim`. Segment queries ignore
+/// `prim` by id (no epsilon offsets). The span must outlive the query.
 struct LinkPolygon {
     std::span<const Vec3> vertices;
     std::uint32_t prim = kNoPrimitive;
-    std::span<const Vec3> samples{};  ///< at least VisibilityQuery::samples points
-    Vec3d normal = Vec3d::Zero();     ///< unit right-hand normal of `vertices`
 };
 
 /// Opaque per-link backend state (e.g. an HLCTS or a shaft candidate list).
@@ -71,7 +67,8 @@ using OracleStatePtr = std::shared_ptr<const OracleState>;
 struct VisibilityQuery {
     LinkPolygon receiver;
     LinkPolygon source;
-    int samples = 16;  ///< segments to cast, >= 1 (the polygons' first samples)
+    int samples = 16;        ///< segments to cast, >= 1
+    std::uint64_t seed = 0;  ///< per-link seed of the sample pattern
     /// State of the link this one was refined from (null for a top-level link).
     const OracleState* parent = nullptr;
     /// False when the solver will never refine this link (the oracle need not
@@ -179,46 +176,30 @@ std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method
 
 // ---- The shared sample pattern ----------------------------------------------
 
-/// Writes `out.size()` sample points of a convex polygon: a rank-1 lattice
-/// (x = (i+½)/n, y = i·φ mod 1) with a Cranley–Patterson shift drawn from
-/// `seed`, mapped uniformly by area (x picks a fan triangle from vertex 0 by
-/// its area and is rescaled, then (x', y) map uniformly onto that triangle).
-/// Areas and points are computed in double and rounded once, so any scene
-/// scale that float represents works alike. Same inputs → same points.
-void polygon_sample_points(std::span<const Vec3> vertices, std::uint64_t seed,
-                           std::span<Vec3> out);
-
-/// The unit right-hand normal of a vertex loop (Newell's method, in double);
-/// zero for a degenerate loop.
-Vec3d polygon_unit_normal(std::span<const Vec3> vertices);
-
-/// A polygon that owns its vertices and `n` sample points (for callers without
-/// per-element storage: view factors, tests, examples); link() is valid while
-/// it lives.
-struct SampledPolygon {
-    std::vector<Vec3> vertices, samples;
-    std::uint32_t prim = kNoPrimitive;
-    Vec3d normal = Vec3d::Zero();
-
-    SampledPolygon(std::span<const Vec3> vertices, std::uint32_t prim, int n,
-                   std::uint64_t seed);
-    LinkPolygon link() const { return {vertices, prim, samples, normal}; }
-};
+/// The point of a convex polygon at unit-square coordinates (u, v) in [0,1)²,
+/// uniform by area: u picks a fan triangle from vertex 0 by area and is
+/// rescaled, then (u', v) map uniformly onto that triangle. Areas and the point
+/// are computed in double and rounded once, so any scale float represents
+/// samples alike.
+Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v);
 
 /// The `n` sample segments of a link, written to `out` (size >= n): segment i
-/// runs from receiver sample i (org, t = 0) to source sample i·p mod n (t = 1,
-/// p coprime to n, near 0.38·n, so receiver and source strata are not
-/// correlated) with tmin = 0, tmax = 1. Both polygons need n samples. Same
-/// inputs → same segments, for every backend.
+/// runs from a receiver point (org, t = 0) to a source point (t = 1) with
+/// tmin = 0, tmax = 1. Both point sets are rank-1 lattices (x = (i+½)/n,
+/// y = i·φ mod 1) with Cranley–Patterson shifts drawn from `seed`; source
+/// points are paired through the permutation i ↦ i·p mod n (p coprime to n) so
+/// receiver and source strata are not correlated. Each polygon's fan areas are
+/// computed once per call, not per point. Same inputs → same segments, for
+/// every backend.
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
-                   std::span<Ray> out);
+                   std::uint64_t seed, std::span<Ray> out);
 
 /// Each segment's weight in the link's visibility, written to `weight` (size
 /// >= segments.size()): the point-to-point form-factor kernel
 /// cos θ_r · cos θ_s / r² of its end points, and 0 when an end point lies on
 /// or behind the other polygon's front side. Front sides are the right-hand
-/// normals of the vertex orders, LinkPolygon::normal (the receiver's must face the source
-/// and the source's the receiver for a link to carry energy). Weighting by the kernel
+/// normals of the vertex orders (the receiver's must face the source and the
+/// source's the receiver for a link to carry energy). Weighting by the kernel
 /// makes the visibility the blocked share of the form factor rather than of
 /// the polygons' areas: sample pairs that cannot see each other whatever lies
 /// between them, such as floor points under a block for a link from the
