@@ -23,8 +23,8 @@ struct SegmentPacket {
 
     /// Lane mask of the `count` filled lanes.
     std::uint32_t lanes() const { return (1u << count) - 1u; }
-    /// Fills the packet from `segments` (at most kWidth; unused lanes hold a
-    /// copy of the first segment).
+    /// Fills the packet from the first kWidth of `segments` (at least one;
+    /// unused lanes hold a copy of the first segment).
     void load(std::span<const Ray> segments);
 };
 
