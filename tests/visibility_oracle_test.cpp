@@ -180,5 +180,32 @@ TEST(VisibilityOracle, SamplePatternIsReproducibleAndInsideThePolygons) {
     EXPECT_NEAR(mean.y(), 1.0f, 0.01f);
 }
 
+// The segments of a link scaled by 1e10 are the scaled segments (to float
+// rounding) and weigh alike: no fan area or kernel weight overflows.
+TEST(VisibilityOracle, SamplePatternIsScaleSafe) {
+    const std::vector<Vec3> quad{{0, 0, 0}, {3, 0, 0}, {2.5f, 1, 0}, {0.5f, 2, 0}};
+    const std::vector<Vec3> top{{0, 0, 1}, {0, 2, 1}, {3, 2, 1}, {3, 0, 1}};
+    std::vector<Vec3> big_quad, big_top;
+    for (const Vec3& v : quad) big_quad.push_back(1e10f * v);
+    for (const Vec3& v : top) big_top.push_back(1e10f * v);
+    const LinkPolygon a{quad, 0}, b{top, 1}, big_a{big_quad, 0}, big_b{big_top, 1};
+    std::vector<Ray> s1(64), s2(64);
+    std::vector<double> w1(64), w2(64);
+    link_segments(a, b, 64, 9, s1);
+    link_segments(big_a, big_b, 64, 9, s2);
+    segment_weights(a, b, s1, w1);
+    segment_weights(big_a, big_b, s2, w2);
+    std::vector<std::uint8_t> blocked(64, 0);
+    for (int i = 0; i < 64; i += 3) blocked[i] = 1;
+    for (int i = 0; i < 64; ++i) {
+        ASSERT_TRUE(s2[i].org.allFinite() && s2[i].dir.allFinite()) << i;
+        EXPECT_NEAR(s2[i].org.x() / 1e10f, s1[i].org.x(), 1e-5f) << i;
+        EXPECT_NEAR(s2[i].org.y() / 1e10f, s1[i].org.y(), 1e-5f) << i;
+        EXPECT_NEAR(s2[i].at(1.0f).x() / 1e10f, s1[i].at(1.0f).x(), 1e-5f) << i;
+        ASSERT_TRUE(std::isfinite(w2[i]) && w2[i] > 0.0) << i;
+    }
+    EXPECT_NEAR(weighted_visibility(w1, blocked), weighted_visibility(w2, blocked), 1e-5);
+}
+
 }  // namespace
 }  // namespace lcts

@@ -1,5 +1,7 @@
 #include "lcts/visibility/oracle.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -43,33 +45,61 @@ std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method
     throw std::invalid_argument("make_visibility_oracle: unknown method");
 }
 
-Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v) {
-    const std::size_t n = vertices.size();
-    const Vec3& v0 = vertices[0];
-    std::size_t k = 1;  // fan triangle (v0, v_k, v_k+1)
-    if (n > 3) {
-        // Choose the fan triangle by area (few vertices: two passes are cheap).
-        auto area = [&](std::size_t i) {
-            return static_cast<double>(
-                (vertices[i] - v0).cross(vertices[i + 1] - v0).norm());
-        };
-        double total = 0.0;
-        for (std::size_t i = 1; i + 1 < n; ++i) total += area(i);
-        const double target = static_cast<double>(u) * total;
-        double acc = 0.0;
-        for (; k + 2 < n; ++k) {
-            if (acc + area(k) > target) break;
-            acc += area(k);
+namespace {
+
+// Uniform points of one convex polygon by area, its fan triangles (v0, v_k,
+// v_k+1) and their areas computed once, in double: a float cross product
+// overflows for scenes of large coordinates, and per-point recomputation was
+// most of a link's fixed cost.
+class FanSampler {
+  public:
+    explicit FanSampler(std::span<const Vec3> vertices) : m_vertices(vertices) {
+        const Vec3d v0 = vertices[0].cast<double>();
+        const std::size_t n = vertices.size();
+        if (n > m_small.size()) m_large.resize(n);
+        m_area = n > m_small.size() ? m_large.data() : m_small.data();
+        for (std::size_t k = 1; k + 1 < n; ++k) {
+            m_area[k] = (vertices[k].cast<double>() - v0)
+                            .cross(vertices[k + 1].cast<double>() - v0)
+                            .norm();
+            m_total += m_area[k];
         }
-        const double a = area(k);
-        u = a > 0.0 ? std::clamp(static_cast<float>((target - acc) / a), 0.0f, 1.0f)
-                    : 0.5f;
     }
-    // Uniform point in the triangle (v0, v_k, v_k+1).
-    const float s = std::sqrt(u);
-    const Vec3& a = vertices[k];
-    const Vec3& b = vertices[k + 1];
-    return (1.0f - s) * v0 + s * ((1.0f - v) * a + v * b);
+
+    // The point at unit-square coordinates (u, v) in [0,1)²: u picks a fan
+    // triangle by area and is rescaled, then (u', v) map uniformly onto it.
+    Vec3 point(double u, double v) const {
+        const std::size_t n = m_vertices.size();
+        std::size_t k = 1;
+        if (n > 3) {
+            const double target = u * m_total;
+            double acc = 0.0;
+            for (; k + 2 < n; ++k) {
+                if (acc + m_area[k] > target) break;
+                acc += m_area[k];
+            }
+            u = m_area[k] > 0.0 ? std::clamp((target - acc) / m_area[k], 0.0, 1.0) : 0.5;
+        }
+        const double s = std::sqrt(u);
+        const Vec3d v0 = m_vertices[0].cast<double>();
+        const Vec3d a = m_vertices[k].cast<double>(),
+                    b = m_vertices[k + 1].cast<double>();
+        return ((1.0 - s) * v0 + s * ((1.0 - v) * a + v * b)).cast<float>();
+    }
+
+  private:
+    std::span<const Vec3> m_vertices;
+    // m_area[k]: twice the area of fan triangle k; inline for small polygons.
+    std::array<double, 16> m_small{};
+    std::vector<double> m_large;
+    double* m_area = nullptr;
+    double m_total = 0.0;
+};
+
+}  // namespace
+
+Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v) {
+    return FanSampler(vertices).point(u, v);
 }
 
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
@@ -84,15 +114,14 @@ void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n
     std::uint64_t p = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.382 * n));
     while (std::gcd(p, un) != 1) ++p;
     auto frac = [](double x) { return static_cast<float>(x - std::floor(x)); };
+    const FanSampler r(receiver.vertices), s(source.vertices);
     for (std::uint64_t i = 0; i < un; ++i) {
         const std::uint64_t j = (i * p) % un;
         const double di = static_cast<double>(i), dj = static_cast<double>(j);
-        const Vec3 a = sample_convex_polygon(
-            receiver.vertices, std::min(frac((di + 0.5) / n + shift[0]), 0.99999994f),
-            std::min(frac(di * kPhi + shift[1]), 0.99999994f));
-        const Vec3 b = sample_convex_polygon(
-            source.vertices, std::min(frac((dj + 0.5) / n + shift[2]), 0.99999994f),
-            std::min(frac(dj * kPhi + shift[3]), 0.99999994f));
+        const Vec3 a = r.point(std::min(frac((di + 0.5) / n + shift[0]), 0.99999994f),
+                               std::min(frac(di * kPhi + shift[1]), 0.99999994f));
+        const Vec3 b = s.point(std::min(frac((dj + 0.5) / n + shift[2]), 0.99999994f),
+                               std::min(frac(dj * kPhi + shift[3]), 0.99999994f));
         out[i] = Ray{a, b - a, 0.0f, 1.0f};
     }
 }

@@ -178,7 +178,9 @@ std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method
 
 /// The point of a convex polygon at unit-square coordinates (u, v) in [0,1)²,
 /// uniform by area: u picks a fan triangle from vertex 0 by area and is
-/// rescaled, then (u', v) map uniformly onto that triangle.
+/// rescaled, then (u', v) map uniformly onto that triangle. Areas and the point
+/// are computed in double and rounded once, so any scale float represents
+/// samples alike.
 Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v);
 
 /// The `n` sample segments of a link, written to `out` (size >= n): segment i
@@ -186,8 +188,9 @@ Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v);
 /// tmin = 0, tmax = 1. Both point sets are rank-1 lattices (x = (i+½)/n,
 /// y = i·φ mod 1) with Cranley–Patterson shifts drawn from `seed`; source
 /// points are paired through the permutation i ↦ i·p mod n (p coprime to n) so
-/// receiver and source strata are not correlated. Same inputs → same segments,
-/// for every backend.
+/// receiver and source strata are not correlated. Each polygon's fan areas are
+/// computed once per call, not per point. Same inputs → same segments, for
+/// every backend.
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
                    std::uint64_t seed, std::span<Ray> out);
 
