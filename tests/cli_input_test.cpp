@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli_run.h"
+#include "temp_dir_test.h"
 #include "test_util.h"
 
 namespace lcts {
@@ -56,37 +57,26 @@ f 9 10 11 12
 )";
 const char* kBoxMtl = "newmtl wall\nKd 0.6 0.5 0.4\nnewmtl lamp\nKd 0.3 0.3 0.3\nKe 4 4 4\n";
 
-class CliInput : public ::testing::Test {
+class CliInput : public lcts::test::TempDirTest {
   protected:
     void SetUp() override {
+        TempDirTest::SetUp();
         ASSERT_TRUE(fs::exists(fs::path(LCTS_BINARY_DIR) / "bin" / "radiosity"))
             << "build the radiosity binary first";
-        m_dir = fs::temp_directory_path() /
-                ("lcts_cli_input_" + std::to_string(::getpid()) + "_" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
-    }
-    void TearDown() override { fs::remove_all(m_dir); }
-    fs::path write(const std::string& name, const std::string& text) {
-        const fs::path p = m_dir / name;
-        std::ofstream(p) << text;
-        return p;
     }
     // Runs radiosity in the test's folder.
     RunResult run_here(const std::string& args) {
-        return test::run_command("cd '" + m_dir.string() + "' && " +
+        return test::run_command("cd '" + dir().string() + "' && " +
                                  test::radiosity_binary() + " " + args);
     }
-    fs::path m_dir;
 };
 
 TEST_F(CliInput, BareSolveUsesTheBuiltInCornellBoxFromAnyFolder) {
     const RunResult r = run_here("solve --eps 1e-2 -q");
     ASSERT_EQ(r.status, 0) << r.output;
     for (const char* ext : {".vtp", ".json", ".png"})
-        EXPECT_TRUE(fs::exists(m_dir / "out" / (std::string("cornell-box") + ext))) << ext;
-    const nlohmann::json j = read_json(m_dir / "out" / "cornell-box.json");
+        EXPECT_TRUE(fs::exists(dir() / "out" / (std::string("cornell-box") + ext))) << ext;
+    const nlohmann::json j = read_json(dir() / "out" / "cornell-box.json");
     EXPECT_EQ(j["scene"], "cornell-box");
     EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
     EXPECT_GT(j["energy"]["absorbed"].get<double>(), 0.0);
@@ -103,7 +93,7 @@ TEST_F(CliInput, OutwardBoxWarnsAndTwoSidedLightsIt) {
               std::string::npos)
         << dark.output;
     EXPECT_NE(dark.output.find("6 surfaces"), std::string::npos) << dark.output;
-    const nlohmann::json d = read_json(m_dir / "dark.json");
+    const nlohmann::json d = read_json(dir() / "dark.json");
     EXPECT_EQ(d["warnings"].size(), 2u);
     EXPECT_NEAR(d["energy"]["escaped"].get<double>(), d["energy"]["emitted"].get<double>(),
                 1e-6);
@@ -111,7 +101,7 @@ TEST_F(CliInput, OutwardBoxWarnsAndTwoSidedLightsIt) {
     const RunResult lit = run_here("solve box.obj --two-sided --stats lit.json" + kQuick);
     ASSERT_EQ(lit.status, 0) << lit.output;
     EXPECT_EQ(lit.output.find("warning"), std::string::npos) << lit.output;
-    const nlohmann::json l = read_json(m_dir / "lit.json");
+    const nlohmann::json l = read_json(dir() / "lit.json");
     EXPECT_TRUE(l["warnings"].empty());
     EXPECT_GT(l["energy"]["absorbed"].get<double>(),
               0.95 * l["energy"]["emitted"].get<double>());
@@ -157,7 +147,7 @@ end_header
     const RunResult lit =
         run_here("solve floor.ply --light default=2 --stats a.json" + kQuick);
     ASSERT_EQ(lit.status, 0) << lit.output;
-    EXPECT_NEAR(read_json(m_dir / "a.json")["energy"]["emitted"].get<double>(), 2.0, 1e-5);
+    EXPECT_NEAR(read_json(dir() / "a.json")["energy"]["emitted"].get<double>(), 2.0, 1e-5);
 
     // Both files in one scene; the floor (facing +y) lit by the box's lamp
     // made two-sided and by --light on object `walls` (bare or prefixed name).
@@ -166,7 +156,7 @@ end_header
         "floor:default=0.5,0.5,0.5 --stats b.json" +
         kQuick);
     ASSERT_EQ(both.status, 0) << both.output;
-    const nlohmann::json b = read_json(m_dir / "b.json");
+    const nlohmann::json b = read_json(dir() / "b.json");
     EXPECT_EQ(b["scene"], "box.obj + floor.ply");
     bool floor_seen = false;
     for (const auto& p : b["patches"])
@@ -184,12 +174,12 @@ TEST_F(CliInput, UnknownLightNamesAndBadValuesExitTwo) {
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("'lamb'"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("did you mean 'lamp'?"), std::string::npos) << r.output;
-    EXPECT_FALSE(fs::exists(m_dir / "x.vtp"));
+    EXPECT_FALSE(fs::exists(dir() / "x.vtp"));
     for (const std::string spec : {"lamp", "lamp=", "lamp=1,2", "lamp=-1", "lamp=nan",
                                    "=1", "lamp=1,2,x"}) {
         const RunResult bad = run_here("solve box.obj --light '" + spec + "' -o x.vtp");
         EXPECT_EQ(bad.status, 2) << spec << "\n" << bad.output;
-        EXPECT_FALSE(fs::exists(m_dir / "x.vtp"));
+        EXPECT_FALSE(fs::exists(dir() / "x.vtp"));
     }
 }
 
@@ -225,7 +215,7 @@ f 6 5 8 7
         << ok.output;
     EXPECT_NE(ok.output.find("warning: merged 1 duplicate vertex"), std::string::npos)
         << ok.output;
-    const nlohmann::json s = read_json(m_dir / "s.json");
+    const nlohmann::json s = read_json(dir() / "s.json");
     EXPECT_EQ(s["repairs"]["nonplanar_faces"], 1);
     EXPECT_EQ(s["repairs"]["degenerate_faces"], 1);
     EXPECT_EQ(s["repairs"]["duplicate_faces"], 1);
@@ -238,7 +228,7 @@ f 6 5 8 7
         << strict.output;
     EXPECT_EQ(std::count(strict.output.begin(), strict.output.end(), '\n'), 1)
         << strict.output;
-    EXPECT_FALSE(fs::exists(m_dir / "x.vtp"));
+    EXPECT_FALSE(fs::exists(dir() / "x.vtp"));
     const RunResult info = run_here("info room.obj --strict");
     EXPECT_EQ(info.status, 2) << info.output;
     EXPECT_NE(info.output.find("room.obj:11:"), std::string::npos) << info.output;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli_run.h"
+#include "temp_dir_test.h"
 #include "test_util.h"
 
 namespace lcts {
@@ -34,28 +35,13 @@ std::string quote(const fs::path& p) {
     return "'" + p.string() + "'";
 }
 
-class Cli : public ::testing::Test {
+class Cli : public lcts::test::TempDirTest {
   protected:
     void SetUp() override {
+        TempDirTest::SetUp();
         ASSERT_TRUE(fs::exists(fs::path(LCTS_BINARY_DIR) / "bin" / "radiosity"))
             << "build the radiosity binary first";
-        m_dir = fs::temp_directory_path() /
-                ("lcts_cli_test_" + std::to_string(::getpid()) + "_" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
     }
-    void TearDown() override { fs::remove_all(m_dir); }
-
-    fs::path write(const std::string& name, const std::string& text) {
-        const fs::path p = m_dir / name;
-        std::ofstream(p) << text;
-        return p;
-    }
-    fs::path dir() const { return m_dir; }
-
-  private:
-    fs::path m_dir;
 };
 
 // Two spheres, a quad, a concave hexagon, a patch, a cylinder and a cone.

@@ -13,6 +13,7 @@
 #include "lcts/scene/emission.h"
 #include "lcts/scene/load.h"
 #include "lcts/scene/orientation.h"
+#include "temp_dir_test.h"
 #include "test_util.h"
 
 namespace lcts {
@@ -40,23 +41,7 @@ double total_area(const Scene& s) {
     return a;
 }
 
-class TempDir : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        m_dir = fs::temp_directory_path() /
-                ("lcts_scene_repair_" + std::to_string(::getpid()) + "_" +
-                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(m_dir);
-        fs::create_directories(m_dir);
-    }
-    void TearDown() override { fs::remove_all(m_dir); }
-    fs::path write(const std::string& name, const std::string& text) {
-        const fs::path p = m_dir / name;
-        std::ofstream(p) << text;
-        return p;
-    }
-    fs::path m_dir;
-};
+using TempDir = lcts::test::TempDirTest;
 
 // A 4 m quad with one corner 5 cm off the plane of the other three.
 const char* kOffPlane = R"(v 0 0 0
@@ -205,21 +190,21 @@ TEST_F(TempDir, MtllibNamesWithBlanks) {
     const std::string faces = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     {
         std::istringstream in("mtllib my room.mtl\n" + faces + "usemtl wall\nf 1 2 3\n");
-        const Scene s = load_obj(in, "x.obj", m_dir);
+        const Scene s = load_obj(in, "x.obj", dir());
         ASSERT_EQ(s.materials.size(), 1u);
         EXPECT_EQ(s.materials[0].name, "wall");
         EXPECT_FLOAT_EQ(s.materials[0].reflectance.x(), 0.5f);
     }
     {  // Several libraries on one line still work.
         std::istringstream in("mtllib a.mtl b.mtl\n" + faces + "usemtl b\nf 1 2 3\n");
-        const Scene s = load_obj(in, "x.obj", m_dir);
+        const Scene s = load_obj(in, "x.obj", dir());
         EXPECT_EQ(s.materials.size(), 2u);
         EXPECT_FLOAT_EQ(s.material_of(0).emission.x(), 1.0f);
     }
     {  // A missing library is named, at its line.
         std::istringstream in("\nmtllib my hall.mtl\n");
         try {
-            load_obj(in, "x.obj", m_dir);
+            load_obj(in, "x.obj", dir());
             ADD_FAILURE() << "no error";
         } catch (const InputError& e) {
             EXPECT_EQ(e.line(), 2);
