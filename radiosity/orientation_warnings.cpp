@@ -11,6 +11,10 @@ namespace radiosity {
 bool scene_is_closed(const lcts::Scene& scene, const lcts::KdTree& tree) {
     const lcts::Aabb box = scene.geometry.bounds();
     if (box.empty()) return false;
+    // A flat scene encloses nothing (and its centre may lie on a surface).
+    const lcts::Vec3 extent = box.hi - box.lo;
+    if (!(extent.minCoeff() > 1e-3f * extent.maxCoeff())) return false;
+    const float near = 1e-6f * extent.norm();
     // Directions on a Fibonacci sphere.
     constexpr int kRays = 1000;
     const double golden = M_PI * (3.0 - std::sqrt(5.0));
@@ -23,7 +27,8 @@ bool scene_is_closed(const lcts::Scene& scene, const lcts::KdTree& tree) {
         ray.org = box.center();
         ray.dir = lcts::Vec3(static_cast<float>(r * std::cos(phi)),
                              static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
-        if (!lcts::closest_hit(tree, ray, tc).valid()) return false;
+        const lcts::Hit hit = lcts::closest_hit(tree, ray, tc);
+        if (!hit.valid() || !(hit.t > near)) return false;
     }
     return true;
 }

@@ -53,6 +53,29 @@ TEST(TwoSided, OutwardBoxGoesDarkAndIsFlagged) {
     EXPECT_NE(w[1].find("6 surfaces"), std::string::npos) << w[1];
 }
 
+// A flat scene encloses nothing, even where the centre of its bounds lies on
+// a surface; an open box is not closed either.
+TEST(TwoSided, FlatAndOpenScenesAreNotClosed) {
+    SceneBuilder flat;
+    const auto lamp = flat.material(Vec3::Constant(0.3f), Vec3(4, 4, 4));
+    flat.quad({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, lamp);
+    const lcts::KdTree flat_tree(flat.scene.geometry, lcts::KdBuildParams::standard());
+    EXPECT_FALSE(scene_is_closed(flat.scene, flat_tree));
+    const Solution sol = solve(flat.scene, quick_params(), &flat_tree);
+    EXPECT_TRUE(orientation_warnings(flat.scene, sol, flat_tree).empty());
+
+    SceneBuilder five;
+    const auto wall = five.material(Vec3(0.6f, 0.5f, 0.4f), Vec3::Zero());
+    const float a = 0.0f, b = 2.0f;
+    five.quad({a, a, a}, {a, a, b}, {a, b, b}, {a, b, a}, wall);
+    five.quad({b, a, a}, {b, b, a}, {b, b, b}, {b, a, b}, wall);
+    five.quad({a, a, a}, {b, a, a}, {b, a, b}, {a, a, b}, wall);
+    five.quad({a, b, a}, {a, b, b}, {b, b, b}, {b, b, a}, wall);
+    five.quad({a, a, a}, {a, b, a}, {b, b, a}, {b, a, a}, wall);
+    const lcts::KdTree five_tree(five.scene.geometry, lcts::KdBuildParams::standard());
+    EXPECT_FALSE(scene_is_closed(five.scene, five_tree));
+}
+
 TEST(TwoSided, TwoSidedSurfacesLightTheOutwardBoxWithEveryOracle) {
     SceneBuilder sb = inverted_box();
     for (lcts::Material& m : sb.scene.materials) m.two_sided = true;

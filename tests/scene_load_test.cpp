@@ -661,12 +661,14 @@ TEST(PlyLoader, AnyValidFaceElementInEveryFormat) {
         EXPECT_EQ(t.v0, Vec3(0, 0, 0));
         EXPECT_EQ(t.v0 + t.e1, Vec3(1, 0, 0));
         EXPECT_EQ(t.v0 + t.e2, Vec3(0.5f, 0.5f, 1));
-        // Face colours become materials: uchar / 255.
+        // Face colours become materials: uchar / 255, reflecting at most
+        // kMaxColourReflectance.
         ASSERT_EQ(s.materials.size(), 2u);
         EXPECT_EQ(s.material_of(0).name, "ply-colour-0");
-        EXPECT_EQ(s.material_of(0).reflectance, Vec3(1, 0, 0));
-        EXPECT_EQ(s.material_of(1).reflectance, Vec3(0, 0.2f, 1));
-        EXPECT_EQ(s.material_of(1).color, s.material_of(1).reflectance);
+        EXPECT_EQ(s.material_of(0).color, Vec3(1, 0, 0));
+        EXPECT_EQ(s.material_of(1).color, Vec3(0, 0.2f, 1));
+        EXPECT_EQ(s.material_of(0).reflectance, Vec3(lcts::kMaxColourReflectance, 0, 0));
+        EXPECT_EQ(s.material_of(1).reflectance, Vec3(0, 0.2f, lcts::kMaxColourReflectance));
         EXPECT_EQ(s.material_of(1).emission, Vec3::Zero());
         // Lines of the face rows in ASCII (after 25 header lines and the edge).
         const bool ascii = std::string(format) == "ascii";
@@ -689,7 +691,9 @@ TEST(PlyLoader, FacesWithoutColourShareTheirVerticesColour) {
     ASSERT_EQ(s.primitive_count(), 2u);
     ASSERT_EQ(s.materials.size(), 1u);
     EXPECT_EQ(s.materials[0].name, "ply-colour-0");
-    EXPECT_EQ(s.materials[0].reflectance, Vec3(1, 0, 0));
+    EXPECT_EQ(s.materials[0].color, Vec3(1, 0, 0));
+    // A channel at full colour reflects at most kMaxColourReflectance.
+    EXPECT_EQ(s.materials[0].reflectance, Vec3(lcts::kMaxColourReflectance, 0, 0));
     EXPECT_EQ(s.prim_material[0], 0u);
     EXPECT_EQ(s.prim_material[1], 0u);
 }

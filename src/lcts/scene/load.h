@@ -54,6 +54,9 @@
 
 namespace lcts {
 
+/// The largest reflectance a PLY colour gives (white, 255 or 1.0, becomes this).
+inline constexpr float kMaxColourReflectance = 0.99f;
+
 /// How strictly the loaders read. The default refuses every fault.
 struct LoadOptions {
     /// Repair what can be repaired (see above) instead of refusing it.
@@ -148,8 +151,9 @@ std::vector<Material> load_mtl(std::istream& in, const std::string& name);
 ///   coordinate lists, flags; colours as below) and every other element is read
 ///   over and dropped.
 /// - A face with scalar `red`, `green` and `blue` (uchar 0–255 or float/double
-///   in [0, 1]) gets a material of that reflectance and colour, one per distinct
-///   colour, named `ply-colour-N`. Without face colours, vertices with such
+///   in [0, 1]) gets a material of that colour and reflectance (at most
+///   kMaxColourReflectance per channel), one per distinct colour, named
+///   `ply-colour-N`. Without face colours, vertices with such
 ///   colours give each face the mean of its vertices' colours. Other faces get
 ///   the default material.
 /// - Thrown: a bad header, a value that does not fit its type, a used value

@@ -588,7 +588,10 @@ class PlyReader {
             m = static_cast<std::int64_t>(scene.materials.size());
             Material mat;
             mat.name = "ply-colour-" + std::to_string(colour);
-            mat.color = mat.reflectance = m_colours[static_cast<std::size_t>(colour)];
+            mat.color = m_colours[static_cast<std::size_t>(colour)];
+            // A reflectance of 1 keeps every bit of light, which no solution
+            // of a closed scene survives: white becomes kMaxColourReflectance.
+            mat.reflectance = mat.color.cwiseMin(kMaxColourReflectance);
             mat.emission = Vec3::Zero();
             scene.materials.push_back(mat);
         }
