@@ -1,6 +1,9 @@
 # Compile flags shared by every target of the project, as INTERFACE targets.
 add_library(lcts_warnings INTERFACE)
-target_compile_options(lcts_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
+target_compile_options(lcts_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(lcts_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_library(lcts_flags INTERFACE)
 if(LCTS_NATIVE)

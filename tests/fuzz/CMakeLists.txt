@@ -12,6 +12,7 @@ set(LCTS_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs as a CTest 
 file(GLOB reader_sources ${PROJECT_SOURCE_DIR}/src/lcts/scene/*.cpp)
 add_library(lcts_readers_fuzz STATIC ${reader_sources}
   ${PROJECT_SOURCE_DIR}/src/lcts/geometry/primitives.cpp
+  ${PROJECT_SOURCE_DIR}/src/lcts/geometry/polygon.cpp
   ${PROJECT_SOURCE_DIR}/src/lcts/util/output_files.cpp)
 target_include_directories(lcts_readers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(lcts_readers_fuzz PUBLIC Eigen3::Eigen lcts_flags
