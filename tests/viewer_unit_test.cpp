@@ -421,6 +421,37 @@ TEST(ViewerInput, BadSolutionsAreOneLine) {
     }
 }
 
+// Two cell arrays of one name (on which VTK 9.1's XML reader itself crashes)
+// are refused before VTK reads the file, with the byte offset of the second.
+TEST(ViewerInput, RepeatedArrayNamesAreOneLine) {
+    lcts::view::capture_vtk_messages();
+    const fs::path f = temp_dir() / "unit-repeated-names.vtp";
+    std::ofstream(f) << R"(<?xml version="1.0"?>
+<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian">
+  <PolyData>
+    <Piece NumberOfPoints="3" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="1">
+      <Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0</DataArray></Points>
+      <CellData>
+        <DataArray type="Float32" Name="radiosity" NumberOfComponents="3" format="ascii">1 1 1</DataArray>
+        <DataArray type="Float32" Name="radiosity" NumberOfComponents="3" format="ascii">1 1 1</DataArray>
+      </CellData>
+      <Polys>
+        <DataArray type="Int64" Name="connectivity" format="ascii">0 1 2</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">3</DataArray>
+      </Polys>
+    </Piece>
+  </PolyData>
+</VTKFile>
+)";
+    expect_input_error(f, [&] { lcts::view::read_solution(f); });
+    try {
+        lcts::view::read_solution(f);
+    } catch (const lcts::view::ViewerInputError& e) {
+        EXPECT_NE(std::string(e.what()).find("two arrays named 'radiosity'"), std::string::npos)
+            << e.what();
+    }
+}
+
 // Version 1 (no version key) to the current version read alike; a newer
 // version and name-table ids outside their tables are refused in one line.
 TEST(ViewerInput, SchemaVersionsAndNameTables) {

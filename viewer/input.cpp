@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <sstream>
 #include <system_error>
@@ -167,6 +169,38 @@ void check_point_ids(const std::filesystem::path& file, vtkDataSet* data) {
     }
 }
 
+/// Refuses a VTK XML file in which one point-data or cell-data block names two
+/// arrays alike: VTK 9.1's XML reader crashes on such a file instead of
+/// failing. Only the XML before the appended binary data is scanned.
+void check_xml_array_names(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text = text.substr(0, text.find("<AppendedData"));
+    for (const char* group : {"PointData", "CellData"}) {
+        const std::string open = std::string("<") + group, close = std::string("</") + group;
+        for (std::size_t at = text.find(open); at != std::string::npos;
+             at = text.find(open, at + 1)) {
+            const std::size_t end = std::min(text.find(close, at), text.size());
+            std::vector<std::string> names;
+            for (std::size_t a = text.find("<DataArray", at); a < end;
+                 a = text.find("<DataArray", a + 1)) {
+                const std::size_t tag_end = std::min(text.find('>', a), end);
+                const std::size_t n = text.find(" Name=\"", a);
+                if (n >= tag_end) continue;
+                const std::size_t q = text.find('"', n + 7);
+                if (q >= tag_end) continue;
+                const std::string name = text.substr(n + 7, q - n - 7);
+                if (std::find(names.begin(), names.end(), name) != names.end())
+                    throw ViewerInputError(
+                        file, std::string(group == std::string("CellData") ? "cell" : "point") +
+                                  " data holds two arrays named '" + name +
+                                  "' (byte offset " + std::to_string(n + 1) + ")");
+                names.push_back(name);
+            }
+        }
+    }
+}
+
 /// Reads any of the supported formats; `lines` selects which cells a
 /// polydata must consist of.
 vtkSmartPointer<vtkPolyData> read_any(const std::filesystem::path& file, bool lines) {
@@ -182,6 +216,7 @@ vtkSmartPointer<vtkPolyData> read_any(const std::filesystem::path& file, bool li
     take_vtk_errors();
     const std::string ext = lower_extension(file);
     vtkSmartPointer<vtkDataSet> data;
+    if (ext == ".vtp" || ext == ".vtu") check_xml_array_names(file);
     if (ext == ".vtp") {
         vtkNew<vtkXMLPolyDataReader> reader;
         reader->SetFileName(file.string().c_str());

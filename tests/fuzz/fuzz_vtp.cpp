@@ -182,8 +182,8 @@ std::string data_array(const std::string& type, const std::string& name, int com
 // Up to 8 arrays of one attribute group; `expected` is the group's natural
 // tuple count (points or cells; the cells for field data too). Names are
 // distinct within the group: VTK 9.1's XML reader itself crashes on two cell
-// arrays of one name (in vtkXMLPolyDataReader::ReadArrayForCells), which no
-// check after reading can catch.
+// arrays of one name (in vtkXMLPolyDataReader::ReadArrayForCells); the viewer
+// refuses such files before VTK reads them (ViewerInput.RepeatedArrayNames*).
 std::string arrays(FuzzedDataProvider& in, int expected, int points, bool field) {
     std::string out;
     std::set<std::string> names;
