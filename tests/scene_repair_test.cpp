@@ -239,12 +239,13 @@ end_header
     ASSERT_EQ(s.primitive_count(), 2u);
     const Material& a = s.material_of(0);
     const Material& b = s.material_of(1);
-    EXPECT_FLOAT_EQ(a.reflectance.x(), 1.0f);
-    EXPECT_FLOAT_EQ(a.reflectance.z(), 0.0f);
+    // Full red reflects at most kMaxColourReflectance.
+    EXPECT_EQ(a.color, Vec3(1, 0, 0));
+    EXPECT_EQ(a.reflectance, Vec3(lcts::kMaxColourReflectance, 0, 0));
     // Mean of red, blue, red, to 1/255.
     EXPECT_NEAR(b.reflectance.x(), 170.0f / 255.0f, 1e-6f);
     EXPECT_NEAR(b.reflectance.z(), 85.0f / 255.0f, 1e-6f);
-    EXPECT_EQ(a.color, a.reflectance);
+    EXPECT_EQ(b.color, b.reflectance);
 }
 
 TEST(SceneRepair, BuiltinCornellBoxIsTheSceneFiles) {
