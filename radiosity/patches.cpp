@@ -148,19 +148,13 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
             for (const std::vector<Vec3>& p : pieces) add_convex(out, proto, p);
             continue;
         }
-        std::vector<std::vector<Vec3d>> open;
+        std::vector<std::vector<Vec3d>> whole;
         for (const std::vector<Vec3>& p : pieces) {
-            open.emplace_back();
-            for (const Vec3& v : p) open.back().push_back(v.cast<double>());
+            whole.emplace_back();
+            for (const Vec3& v : p) whole.back().push_back(v.cast<double>());
         }
-        for (const std::vector<Vec3d>& cut : cuts) {
-            std::vector<std::vector<Vec3d>> next;
-            for (const std::vector<Vec3d>& p : open)
-                for (std::vector<Vec3d>& q :
-                     lcts::subtract_convex_polygon(p, cut, normal, tolerance))
-                    next.push_back(std::move(q));
-            open.swap(next);
-        }
+        const std::vector<std::vector<Vec3d>> open =
+            lcts::subtract_convex_polygons(std::move(whole), cuts, normal, tolerance);
         for (const std::vector<Vec3d>& p : open) {
             std::vector<Vec3> v;
             for (const Vec3d& x : p) v.push_back(x.cast<float>());

@@ -146,6 +146,11 @@ TEST(Polygon, SubtractConvexSpecialCases) {
     sum = 0.0;
     for (const auto& p : notched) sum += area(p, f.n);
     EXPECT_NEAR(sum, 11.0, 1e-9);
+    // Several cuts, one overlapping the other: what neither covers is left.
+    const std::vector<std::vector<Vec3d>> cuts = {square(1, 1, 2, 2), square(1.5, 1, 3, 2)};
+    sum = 0.0;
+    for (const auto& p : subtract_convex_polygons({floor}, cuts, f.n, 1e-9)) sum += area(p, f.n);
+    EXPECT_NEAR(sum, 12.0 - 2.0, 1e-9);
 }
 
 }  // namespace

@@ -107,24 +107,25 @@ std::string input_stem(const SceneInput& input) {
 
 std::vector<std::string> repair_warnings(const lcts::Scene& scene) {
     const lcts::LoadRepairs& r = scene.repairs;
+    struct Repair {
+        std::uint64_t count;
+        const char *done, *one, *many, *note;
+    };
+    const Repair repairs[] = {
+        {r.merged_vertices, "merged", "duplicate vertex", "duplicate vertices",
+         "(repeated in a row in a face)"},
+        {r.degenerate_faces, "dropped", "degenerate face", "degenerate faces",
+         "(zero area; --strict refuses them)"},
+        {r.nonplanar_faces, "cut", "non-planar face", "non-planar faces",
+         "into triangles (--strict refuses them)"},
+        {r.duplicate_faces, "dropped", "duplicate face", "duplicate faces",
+         "(the same vertices as an earlier face, same side; --strict refuses them)"},
+    };
     std::vector<std::string> out;
-    if (r.merged_vertices > 0)
-        out.push_back("merged " +
-                      count_text(r.merged_vertices, "duplicate vertex", "duplicate vertices") +
-                      " (repeated in a row in a face)");
-    if (r.degenerate_faces > 0)
-        out.push_back("dropped " +
-                      count_text(r.degenerate_faces, "degenerate face", "degenerate faces") +
-                      " (zero area; --strict refuses them)");
-    if (r.nonplanar_faces > 0)
-        out.push_back("cut " +
-                      count_text(r.nonplanar_faces, "non-planar face", "non-planar faces") +
-                      " into triangles (--strict refuses them)");
-    if (r.duplicate_faces > 0)
-        out.push_back("dropped " +
-                      count_text(r.duplicate_faces, "duplicate face", "duplicate faces") +
-                      " (the same vertices as an earlier face, same side; --strict "
-                      "refuses them)");
+    for (const Repair& k : repairs)
+        if (k.count > 0)
+            out.push_back(std::string(k.done) + " " + count_text(k.count, k.one, k.many) +
+                          " " + k.note);
     return out;
 }
 

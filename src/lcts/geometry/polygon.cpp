@@ -213,4 +213,17 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> p
     return pieces;
 }
 
+std::vector<std::vector<Vec3d>> subtract_convex_polygons(
+    std::vector<std::vector<Vec3d>> pieces, std::span<const std::vector<Vec3d>> cuts,
+    const Vec3d& normal, double tolerance) {
+    for (const std::vector<Vec3d>& cut : cuts) {
+        std::vector<std::vector<Vec3d>> rest;
+        for (const std::vector<Vec3d>& p : pieces)
+            for (std::vector<Vec3d>& r : subtract_convex_polygon(p, cut, normal, tolerance))
+                rest.push_back(std::move(r));
+        pieces = std::move(rest);
+    }
+    return pieces;
+}
+
 }  // namespace lcts

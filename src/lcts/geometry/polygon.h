@@ -39,6 +39,12 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> p
                                                         const Vec3d& normal,
                                                         double tolerance);
 
+/// `pieces` less every polygon of `cuts`: subtract_convex_polygon of each cut
+/// in turn from every piece left (same conventions and tolerance).
+std::vector<std::vector<Vec3d>> subtract_convex_polygons(
+    std::vector<std::vector<Vec3d>> pieces, std::span<const std::vector<Vec3d>> cuts,
+    const Vec3d& normal, double tolerance);
+
 /// True for convex primitives (spheres, triangles, convex polygons and
 /// patches): termination-object candidates (§4.3.2 condition 2).
 bool is_convex_primitive(const Geometry& geometry, std::uint32_t prim);

@@ -258,20 +258,17 @@ class Vs3Parser {
             const Entry& e = m_entries[k];
             if (e.kind == Kind::Null) continue;
             m_line = e.line;
-            std::vector<std::vector<Vec3d>> pieces{e.poly};
+            std::vector<std::vector<Vec3d>> cuts;
             double embedded_area = 0.0;
             for (const std::size_t c : embedded[k]) {
                 // Counter-clockwise about the base's normal, as the base.
-                std::vector<Vec3d> cut = m_entries[c].poly;
-                if (m_entries[c].kind != Kind::Surface) std::reverse(cut.begin(), cut.end());
-                std::vector<std::vector<Vec3d>> rest;
-                for (const std::vector<Vec3d>& p : pieces)
-                    for (std::vector<Vec3d>& r : subtract_convex_polygon(
-                             p, cut, e.normal, kEmbedTolerance * extent(e.poly)))
-                        rest.push_back(std::move(r));
-                pieces = std::move(rest);
+                cuts.push_back(m_entries[c].poly);
+                if (m_entries[c].kind != Kind::Surface)
+                    std::reverse(cuts.back().begin(), cuts.back().end());
                 embedded_area += polygon_area(m_entries[c].poly);
             }
+            const std::vector<std::vector<Vec3d>> pieces = subtract_convex_polygons(
+                {e.poly}, cuts, e.normal, kEmbedTolerance * extent(e.poly));
             double left = 0.0;
             for (const std::vector<Vec3d>& p : pieces) left += polygon_area(p);
             const double whole = polygon_area(e.poly);
