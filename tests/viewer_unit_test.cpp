@@ -452,6 +452,51 @@ TEST(ViewerInput, RepeatedArrayNamesAreOneLine) {
     }
 }
 
+// A polygon of two points and a line of one (which VTK takes for empty cells,
+// crashing its cell queries) are refused in one line naming the cell.
+TEST(ViewerInput, CellsTooShortAreOneLine) {
+    lcts::view::capture_vtk_messages();
+    auto write = [](const std::string& name, const char* block, const char* ids,
+                    const char* offsets, const char* arrays) {
+        const fs::path f = temp_dir() / ("unit-short-" + name + ".vtp");
+        const bool lines = std::string(block) == "Lines";
+        std::ofstream(f) << "<?xml version=\"1.0\"?>\n"
+                            "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">"
+                            "<PolyData><Piece NumberOfPoints=\"3\" NumberOfLines=\""
+                         << (lines ? 2 : 0) << "\" NumberOfPolys=\"" << (lines ? 0 : 2)
+                         << "\"><Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" "
+                            "format=\"ascii\">0 0 0 1 0 0 0 1 0</DataArray></Points><CellData>"
+                         << arrays << "</CellData><" << block
+                         << "><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">"
+                         << ids
+                         << "</DataArray><DataArray type=\"Int64\" Name=\"offsets\" "
+                            "format=\"ascii\">"
+                         << offsets << "</DataArray></" << block
+                         << "></Piece></PolyData></VTKFile>\n";
+        return f;
+    };
+    const fs::path polygon =
+        write("polygon", "Polys", "0 1 2 0 1", "3 5",
+              "<DataArray type=\"Float32\" Name=\"radiosity\" NumberOfComponents=\"3\" "
+              "format=\"ascii\">1 1 1 1 1 1</DataArray>");
+    const fs::path line = write(
+        "line", "Lines", "0 1 2", "2 3",
+        "<DataArray type=\"Float32\" Name=\"form_factor\" format=\"ascii\">0.5 0.5</DataArray>"
+        "<DataArray type=\"Int32\" Name=\"source_element\" format=\"ascii\">0 0</DataArray>"
+        "<DataArray type=\"Int32\" Name=\"receiver_element\" format=\"ascii\">0 0</DataArray>");
+    for (const auto& [f, read] :
+         {std::pair{polygon, &lcts::view::read_solution},
+          std::pair{line, &lcts::view::read_links}}) {
+        SCOPED_TRACE(f.filename().string());
+        expect_input_error(f, [&] { read(f); });
+        try {
+            read(f);
+        } catch (const lcts::view::ViewerInputError& e) {
+            EXPECT_NE(std::string(e.what()).find("cell 1 has"), npos) << e.what();
+        }
+    }
+}
+
 // Version 1 (no version key) to the current version read alike; a newer
 // version and name-table ids outside their tables are refused in one line.
 TEST(ViewerInput, SchemaVersionsAndNameTables) {

@@ -123,6 +123,9 @@ vtkSmartPointer<vtkPolyData> to_polygons(const std::filesystem::path& file,
                               : (type == VTK_TRIANGLE || type == VTK_QUAD ||
                                  type == VTK_POLYGON || type == VTK_PIXEL);
         if (!ok) throw wrong_cell(file, c, lines);
+        if (type == VTK_PIXEL && ids->GetNumberOfIds() != 4)
+            throw ViewerInputError(file, "cell " + std::to_string(c) +
+                                             " is a pixel without four points");
         if (type == VTK_PIXEL) {  // pixel order 0 1 3 2 → polygon order 0 1 2 3
             const vtkIdType quad[4] = {ids->GetId(0), ids->GetId(1), ids->GetId(3),
                                        ids->GetId(2)};
@@ -167,6 +170,20 @@ void check_point_ids(const std::filesystem::path& file, vtkDataSet* data) {
                               ", but the file has " + std::to_string(points) + " points");
         }
     }
+}
+
+/// Throws at the first line of fewer than two points or polygon of fewer than
+/// three: VTK takes such a cell for an empty one, and its cell queries crash
+/// on it.
+void check_cell_sizes(const std::filesystem::path& file, vtkPolyData* data, bool lines) {
+    vtkCellArray* cells = lines ? data->GetLines() : data->GetPolys();
+    const vtkIdType least = lines ? 2 : 3;
+    for (vtkIdType c = 0; c < cells->GetNumberOfCells(); ++c)
+        if (cells->GetCellSize(c) < least)
+            throw ViewerInputError(file, "cell " + std::to_string(c) + " has " +
+                                             std::to_string(cells->GetCellSize(c)) +
+                                             " points; a " + (lines ? "line" : "polygon") +
+                                             " needs at least " + std::to_string(least));
 }
 
 /// Refuses a VTK XML file in which one point-data or cell-data block names two
@@ -255,15 +272,19 @@ vtkSmartPointer<vtkPolyData> read_any(const std::filesystem::path& file, bool li
     if (auto* poly = vtkPolyData::SafeDownCast(data)) {
         const vtkIdType verts = poly->GetNumberOfVerts(),
                         n_lines = poly->GetNumberOfLines();
-        if ((lines ? n_lines : poly->GetNumberOfPolys()) == poly->GetNumberOfCells())
+        if ((lines ? n_lines : poly->GetNumberOfPolys()) == poly->GetNumberOfCells()) {
+            check_cell_sizes(file, poly, lines);
             return poly;
+        }
         const vtkIdType other = verts > 0     ? 0
                                 : lines       ? n_lines
                                 : n_lines > 0 ? 0
                                               : poly->GetNumberOfPolys();
         throw wrong_cell(file, other, lines);
     }
-    return to_polygons(file, data, lines);
+    vtkSmartPointer<vtkPolyData> converted = to_polygons(file, data, lines);
+    check_cell_sizes(file, converted, lines);
+    return converted;
 }
 
 /// The cell-data array `name` with `components` components, or nullptr

@@ -353,5 +353,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const std::exception& e) {
         report(std::string("unexpected exception reading links: ") + e.what());
     }
+    std::error_code ignored;
+    std::filesystem::remove(file, ignored);
     return 0;
 }
