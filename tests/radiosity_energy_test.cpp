@@ -80,11 +80,7 @@ TEST(Energy, ClosedBoxWithAFloatingOccluderKeepsItsLight) {
         EXPECT_GT(sol.elements[i].radiosity.maxCoeff(), 0.0f) << "patch " << i;
 }
 
-// `radiosity scene room` with its light set into the ceiling: the generator
-// hangs a one-sided light 1 cm below the ceiling, whose back takes the light
-// the ceiling above it reflects (no surface, so lost by the scene, not by
-// the solver). Here the ceiling is cut into a 3 × 3 grid around the light's
-// rectangle and the light is its centre cell, facing down: a closed room.
+// `radiosity scene room`: a closed room, its light set into the ceiling.
 lcts::Scene closed_room(int boxes, std::uint32_t seed) {
     const auto dir = std::filesystem::temp_directory_path() /
                      ("lcts_energy_test_" +
@@ -93,32 +89,7 @@ lcts::Scene closed_room(int boxes, std::uint32_t seed) {
     const auto path = dir / ("room" + std::to_string(boxes) + "_" +
                              std::to_string(seed) + ".obj");
     lcts::scenes::write_room({boxes, seed}, path);
-    const lcts::Scene room = lcts::load_scene(path);
-    SceneBuilder sb;
-    sb.scene.materials = room.materials;
-    const lcts::Geometry& g = room.geometry;
-    std::uint32_t light = lcts::kNoPrimitive, ceiling = 1;  // the generator's order
-    for (std::uint32_t p = 0; p < g.size(); ++p)
-        if (room.material_of(p).emission.maxCoeff() > 0.0f) light = p;
-    EXPECT_NE(light, lcts::kNoPrimitive);
-    for (std::uint32_t p = 0; p < g.size(); ++p) {
-        if (p == light || p == ceiling) continue;
-        const std::span<const Vec3> v = g.polygon_vertices(p);
-        sb.scene.geometry.add_polygon(std::vector<Vec3>(v.begin(), v.end()));
-        sb.scene.prim_material.push_back(room.prim_material[p]);
-        sb.scene.prim_line.push_back(room.prim_line[p]);
-    }
-    const lcts::Aabb lit = g.bounds(light), all = g.bounds();
-    const float y = all.hi.y();
-    const float xs[4] = {all.lo.x(), lit.lo.x(), lit.hi.x(), all.hi.x()};
-    const float zs[4] = {all.lo.z(), lit.lo.z(), lit.hi.z(), all.hi.z()};
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            sb.quad({xs[i], y, zs[j]}, {xs[i + 1], y, zs[j]}, {xs[i + 1], y, zs[j + 1]},
-                    {xs[i], y, zs[j + 1]},
-                    i == 1 && j == 1 ? room.prim_material[light]
-                                     : room.prim_material[ceiling]);
-    return std::move(sb.scene);
+    return lcts::load_scene(path);
 }
 
 // Closed rooms with boxes standing on the floor keep their light: the floor

@@ -42,10 +42,11 @@ TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
         const Scene scene = load_scene(path);
         EXPECT_EQ(static_cast<int>(scene.primitive_count()),
                   scenes::room_polygon_count(params));
-        // 6 walls + light + 5 faces per box; a shelf unit is two side panels of
-        // 5 faces and four raised boards of 6.
+        // Floor, 4 walls, a ceiling of 3 × 3 quads whose centre is the light,
+        // and 5 faces per box; a shelf unit is two side panels of 5 faces and
+        // four raised boards of 4 (no end faces: the panels close them).
         const int shelves = boxes / 4, plain = boxes - shelves;
-        EXPECT_EQ(scenes::room_polygon_count(params), 7 + 5 * plain + 34 * shelves);
+        EXPECT_EQ(scenes::room_polygon_count(params), 14 + 5 * plain + 26 * shelves);
         ASSERT_TRUE(scene.camera.has_value());
         // The room's size as documented: 3 m high, w · d = max(24, 1.5 boxes),
         // w / d = 4 / 3; every primitive lies inside it.
@@ -70,8 +71,7 @@ TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
 }
 
 // Which side of a face the closest hit along a ray sees, by brute force over
-// every primitive (the light is ignored: a thin one-sided panel under the
-// ceiling, checked on its own).
+// every primitive.
 enum class Seen { Front, Back, Nothing };
 
 struct FreeSpace {
@@ -100,7 +100,7 @@ struct FreeSpace {
         std::uint32_t hit = kNoPrimitive;
         for (std::uint32_t p = 0; p < g.size(); ++p) {
             float t = 0.0f;
-            if (p != light && g.intersect(p, Ray{org, dir, 0.0f, best}, t) && t < best) {
+            if (g.intersect(p, Ray{org, dir, 0.0f, best}, t) && t < best) {
                 best = t;
                 hit = p;
             }
@@ -142,7 +142,7 @@ TEST(RoomScene, FacesPointIntoFreeSpaceAndSolidsAreClosed) {
         const Geometry& g = scene.geometry;
         EXPECT_TRUE(g.normal(space.light, g.bounds(space.light).center())
                         .isApprox(Vec3(0, -1, 0)));
-        constexpr float kOffset = 5e-4f;  // well below the 2 mm gaps of a shelf
+        constexpr float kOffset = 5e-4f;  // well below the 3 cm thickness of a board
         int open = 0;
         for (std::uint32_t p = 0; p < g.size(); ++p) {
             const auto v = g.polygon_vertices(p);
@@ -163,11 +163,8 @@ TEST(RoomScene, FacesPointIntoFreeSpaceAndSolidsAreClosed) {
             EXPECT_GT(front_free, 0)
                 << "primitive " << p << " (line " << scene.prim_line[p]
                 << ") is not seen from the free space it faces";
-            if (p != space.light) {
-                EXPECT_EQ(back_free, 0)
-                    << "primitive " << p << " (line " << scene.prim_line[p]
-                    << ") faces away from the free space";
-            }
+            EXPECT_EQ(back_free, 0) << "primitive " << p << " (line " << scene.prim_line[p]
+                                    << ") faces away from the free space";
         }
         EXPECT_EQ(open, 0) << "points in free space that see the inside of a solid";
     }
@@ -175,13 +172,10 @@ TEST(RoomScene, FacesPointIntoFreeSpaceAndSolidsAreClosed) {
 
 // A closed room keeps its light: every patch (walls, floor, ceiling, every box
 // face) receives some, and little of the emitted power is lost. Measured with
-// these settings: 2.3 % lost for 8 objects, seed 7 (3.7 % before the floor
-// under the objects was cut away). Most of what remains is the scene's: the
-// one-sided light hangs 1 cm below the ceiling, and what the ceiling above it
-// reflects reaches the light's back, which is no surface (the same room with
-// the light set into the ceiling: tests/radiosity_energy_test.cpp); the rest
-// is the coarse eps. The rooms with outward walls and open shelf boards lost
-// 88% here (73% for 40 objects).
+// these settings: 1.41 % lost for 8 objects, seed 7 (0.59 % at eps 1e-4; the
+// empty room 0.05 %). Earlier generators lost 2.3 % here with a one-sided
+// light hung 1 cm below the ceiling and shelf boards 2 mm short of their
+// panels, and 88 % with outward walls and open shelf boards.
 TEST(RoomScene, ClosedRoomIsLitAndKeepsItsLight) {
     const auto dir = temp_dir();
     scenes::write_room({8, 7}, dir / "lit.obj");
@@ -201,7 +195,7 @@ TEST(RoomScene, ClosedRoomIsLitAndKeepsItsLight) {
             << ") receives no light";
     const radiosity::SolveStats& st = sol.stats;
     ASSERT_GT(st.emitted, 0.0);
-    EXPECT_LT(st.escaped, 0.03 * st.emitted)
+    EXPECT_LT(st.escaped, 0.02 * st.emitted)
         << "emitted " << st.emitted << ", escaped " << st.escaped;
 }
 
@@ -218,7 +212,8 @@ TEST(RoomScene, DeterministicPerSeedAndDifferentAcrossSeeds) {
 }
 
 // The solid each face belongs to: faces sharing a vertex are one box (boxes
-// never touch one another; shelf boards keep 2 mm from the side panels).
+// never touch one another; a shelf board's ends lie in its panels' inner
+// faces but share no vertex with them).
 std::vector<std::uint32_t> solid_of_faces(const Geometry& g, std::uint32_t first) {
     std::vector<std::uint32_t> parent(g.size());
     for (std::uint32_t p = 0; p < g.size(); ++p) parent[p] = p;
@@ -238,12 +233,14 @@ std::vector<std::uint32_t> solid_of_faces(const Geometry& g, std::uint32_t first
 
 TEST(RoomScene, ObjectsDoNotIntersectEachOther) {
     // Faces of different objects never cross: cast each face's edges as
-    // segments against every other object's faces.
+    // segments against every other object's faces. An edge lying in the other
+    // face's plane (a shelf board's end on its panel) or meeting its outline
+    // touches it; it does not cross it.
     const auto dir = temp_dir();
     scenes::write_room({40, 9}, dir / "r.obj");
     const Scene scene = load_scene(dir / "r.obj");
     const Geometry& g = scene.geometry;
-    const std::uint32_t first_object = 7;  // after walls and light
+    const std::uint32_t first_object = 14;  // after floor, walls and ceiling
     const std::vector<std::uint32_t> solid = solid_of_faces(g, first_object);
     // 30 plain boxes, and 10 shelves of 6 solids each.
     std::set<std::uint32_t> solids(solid.begin() + first_object, solid.end());
@@ -254,10 +251,25 @@ TEST(RoomScene, ObjectsDoNotIntersectEachOther) {
         const Aabb ba = g.bounds(a);
         for (std::uint32_t b = first_object; b < g.size(); ++b) {
             if (solid[a] == solid[b] || ba.intersection(g.bounds(b)).empty()) continue;
+            const auto vb = g.polygon_vertices(b);
+            const Vec3 n = g.normal(b, vb[0]);
+            // Within 0.1 mm of b's outline is touching (a board's corner on a
+            // panel's edge), not crossing.
+            auto near_outline = [&](const Vec3& h) {
+                for (size_t j = 0; j < vb.size(); ++j) {
+                    const Vec3 e0 = vb[j], e = vb[(j + 1) % vb.size()] - e0;
+                    const float s = std::clamp((h - e0).dot(e) / e.squaredNorm(), 0.0f, 1.0f);
+                    if ((e0 + s * e - h).norm() < 1e-4f) return true;
+                }
+                return false;
+            };
             for (size_t i = 0; i < va.size(); ++i) {
                 const Vec3 p = va[i], q = va[(i + 1) % va.size()];
+                if (std::abs(n.dot(p - vb[0])) < 1e-5f && std::abs(n.dot(q - vb[0])) < 1e-5f)
+                    continue;
                 float t;
-                crossings += g.intersect(b, Ray{p, q - p, 1e-4f, 1.0f - 1e-4f}, t);
+                crossings += g.intersect(b, Ray{p, q - p, 1e-4f, 1.0f - 1e-4f}, t) &&
+                             !near_outline(p + t * (q - p));
             }
         }
     }

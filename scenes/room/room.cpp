@@ -35,8 +35,10 @@ struct Footprint {
 // A box of half extents (hx, hy, hz) whose bottom centre is `base`, rotated by
 // `angle` about y; normals outward. A box standing on the floor (base.y == 0)
 // has no bottom face (the floor closes it); a raised one is closed below.
+// Without `x_ends` it has no ±x faces (a board whose ends lie in the faces of
+// the panels that hold it).
 void add_box(const Vec3& base, float hx, float hy, float hz, float angle, int material,
-             std::vector<Quad>& quads) {
+             bool x_ends, std::vector<Quad>& quads) {
     const float c = std::cos(angle), s = std::sin(angle);
     auto corner = [&](float sx, float sy, float sz) {
         const float x = sx * hx, z = sz * hz;
@@ -53,12 +55,14 @@ void add_box(const Vec3& base, float hx, float hy, float hz, float angle, int ma
     quads.push_back(
         {{corner(1, -1, -1), corner(-1, -1, -1), corner(-1, 1, -1), corner(1, 1, -1)},
          material});  // -z
-    quads.push_back(
-        {{corner(1, -1, 1), corner(1, -1, -1), corner(1, 1, -1), corner(1, 1, 1)},
-         material});  // +x
-    quads.push_back(
-        {{corner(-1, -1, -1), corner(-1, -1, 1), corner(-1, 1, 1), corner(-1, 1, -1)},
-         material});  // -x
+    if (x_ends) {
+        quads.push_back(
+            {{corner(1, -1, 1), corner(1, -1, -1), corner(1, 1, -1), corner(1, 1, 1)},
+             material});  // +x
+        quads.push_back(
+            {{corner(-1, -1, -1), corner(-1, -1, 1), corner(-1, 1, 1), corner(-1, 1, -1)},
+             material});  // -x
+    }
     if (base.y() > 0.0f)
         quads.push_back(
             {{corner(-1, -1, -1), corner(1, -1, -1), corner(1, -1, 1), corner(-1, -1, 1)},
@@ -80,12 +84,12 @@ Room build_room(const RoomParams& params) {
     room.depth = area / room.width;
     const float w = room.width, d = room.depth, h = kHeight;
 
-    // Floor, ceiling and walls face into the room: counter-clockwise seen from
-    // inside.
+    // Floor, walls and ceiling face into the room: counter-clockwise seen from
+    // inside. The light (4% of the ceiling, facing down) is set into the
+    // ceiling, the centre cell of a 3 × 3 grid of ceiling quads, so that the
+    // room is closed and has no T-junction.
     room.quads.push_back(
         {{Vec3(0, 0, 0), Vec3(0, 0, d), Vec3(w, 0, d), Vec3(w, 0, 0)}, kFloor});  // +y
-    room.quads.push_back(
-        {{Vec3(0, h, 0), Vec3(w, h, 0), Vec3(w, h, d), Vec3(0, h, d)}, kWall});  // -y
     room.quads.push_back(
         {{Vec3(0, 0, 0), Vec3(0, h, 0), Vec3(0, h, d), Vec3(0, 0, d)}, kWall});  // +x
     room.quads.push_back(
@@ -94,12 +98,14 @@ Room build_room(const RoomParams& params) {
         {{Vec3(0, 0, 0), Vec3(w, 0, 0), Vec3(w, h, 0), Vec3(0, h, 0)}, kWall});  // +z
     room.quads.push_back(
         {{Vec3(0, 0, d), Vec3(0, h, d), Vec3(w, h, d), Vec3(w, 0, d)}, kWall});  // -z
-    // The light, 1 cm below the ceiling, facing down; 4% of the ceiling.
-    const float lw = 0.2f * w, ld = 0.2f * d, ly = h - 0.01f;
-    const float x0 = 0.5f * (w - lw), z0 = 0.5f * (d - ld);
-    room.quads.push_back({{Vec3(x0, ly, z0), Vec3(x0 + lw, ly, z0),
-                           Vec3(x0 + lw, ly, z0 + ld), Vec3(x0, ly, z0 + ld)},
-                          kLight});
+    const float lw = 0.2f * w, ld = 0.2f * d;
+    const float xs[4] = {0.0f, 0.5f * (w - lw), 0.5f * (w + lw), w};
+    const float zs[4] = {0.0f, 0.5f * (d - ld), 0.5f * (d + ld), d};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            room.quads.push_back({{Vec3(xs[i], h, zs[j]), Vec3(xs[i + 1], h, zs[j]),
+                                   Vec3(xs[i + 1], h, zs[j + 1]), Vec3(xs[i], h, zs[j + 1])},
+                                  i == 1 && j == 1 ? kLight : kWall});  // -y
 
     // Objects: rejection sampling of non-overlapping footprints.
     std::mt19937 rng(params.seed);
@@ -132,21 +138,22 @@ Room build_room(const RoomParams& params) {
         placed.push_back(f);
         const Vec3 base(f.x, 0.0f, f.z);
         if (!shelf) {
-            add_box(base, hx, hy, hz, angle, colour, room.quads);
+            add_box(base, hx, hy, hz, angle, colour, true, room.quads);
             continue;
         }
-        // Shelf unit: two side panels and four boards between them.
+        // Shelf unit: two side panels and four boards between them, whose ends
+        // lie in the panels' inner faces (which close them).
         const float panel = 0.02f, board = 0.015f;
         const float c = std::cos(angle), s = std::sin(angle);
         auto offset = [&](float x) {
             return Vec3(base.x() + c * x, 0.0f, base.z() - s * x);
         };
-        add_box(offset(-hx + panel), panel, hy, hz, angle, kWood, room.quads);
-        add_box(offset(hx - panel), panel, hy, hz, angle, kWood, room.quads);
+        add_box(offset(-hx + panel), panel, hy, hz, angle, kWood, true, room.quads);
+        add_box(offset(hx - panel), panel, hy, hz, angle, kWood, true, room.quads);
         for (int b = 0; b < 4; ++b) {
             Vec3 at = base;
             at.y() = 0.05f + b * (kShelfHeight - 0.1f) / 3.0f;
-            add_box(at, hx - 2 * panel - 0.002f, board, hz, angle, colour, room.quads);
+            add_box(at, hx - 2 * panel, board, hz, angle, colour, false, room.quads);
         }
     }
     return room;

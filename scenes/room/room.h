@@ -21,9 +21,10 @@ int room_polygon_count(const RoomParams& params);
 /// are rotated about the vertical axis. Floor, ceiling and walls face into the
 /// room, every object's faces outward, all counter-clockwise seen from the
 /// free space. Every solid is closed: objects standing on the floor have no
-/// bottom face (the floor closes them), raised ones (shelf boards) have one.
-/// All faces are convex quads; the light is a quad just below the ceiling
-/// facing down. Both files are written atomically. Throws
+/// bottom face (the floor closes them), raised ones (shelf boards) have one;
+/// a shelf board has no end faces (its side panels close it).
+/// All faces are convex quads; the light is set into the ceiling (the centre
+/// of a 3 × 3 grid of ceiling quads), facing down. Both files are written atomically. Throws
 /// std::invalid_argument for boxes < 0 or > 100000.
 void write_room(const RoomParams& params, const std::filesystem::path& obj_path);
 
