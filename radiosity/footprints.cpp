@@ -34,12 +34,6 @@ FootprintFinder::FootprintFinder(const lcts::Geometry& g, double tolerance)
     // About eight primitives per cell.
     m_cells = std::clamp(static_cast<int>(std::cbrt(g.size() / 8.0)), 1, 64);
     m_grid.resize(static_cast<std::size_t>(m_cells) * m_cells * m_cells);
-    const Vec3d lo = m_box.lo.cast<double>();
-    const Vec3d size = (m_box.hi - m_box.lo).cast<double>().cwiseMax(1e-30);
-    auto cell = [&](double x, int k) {
-        const int c = static_cast<int>((x - lo[k]) / size[k] * m_cells);
-        return std::clamp(c, 0, m_cells - 1);
-    };
     for (std::uint32_t q = 0; q < g.size(); ++q) {
         const lcts::PrimType t = g.type(q);
         if (t == lcts::PrimType::Sphere || t == lcts::PrimType::Cone) continue;
@@ -52,18 +46,20 @@ FootprintFinder::FootprintFinder(const lcts::Geometry& g, double tolerance)
     }
 }
 
+int FootprintFinder::cell(double x, int axis) const {
+    const double size = std::max(static_cast<double>(m_box.hi[axis] - m_box.lo[axis]), 1e-30);
+    const double c = (x - m_box.lo[axis]) / size * m_cells;
+    // Clamped before the conversion: along an axis of a flat scene (size 1e-30)
+    // a query box reaches far outside the range of int.
+    return c >= 1.0 ? static_cast<int>(std::min(c, m_cells - 1.0)) : 0;
+}
+
 void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
                               std::vector<Edge>& edges) {
     const lcts::Geometry& g = m_geometry;
     const double tolerance = m_tolerance;
     auto height = [&](const Vec3& v) {
         return plane.normal.dot(v.cast<double>() - plane.origin);
-    };
-    const Vec3d lo = m_box.lo.cast<double>();
-    const Vec3d size = (m_box.hi - m_box.lo).cast<double>().cwiseMax(1e-30);
-    auto cell = [&](double x, int k) {
-        const int c = static_cast<int>((x - lo[k]) / size[k] * m_cells);
-        return std::clamp(c, 0, m_cells - 1);
     };
     for (int i = cell(box.lo.x(), 0); i <= cell(box.hi.x(), 0); ++i)
         for (int j = cell(box.lo.y(), 1); j <= cell(box.hi.y(), 1); ++j)

@@ -47,6 +47,8 @@ class FootprintFinder {
     // primitives in the grid cells `box` overlaps that this query has not
     // visited yet.
     void collect(const lcts::Aabb& box, const Plane& plane, std::vector<Edge>& edges);
+    /// The grid cell, along `axis`, of coordinate `x` (clamped to the grid).
+    int cell(double x, int axis) const;
 
     const lcts::Geometry& m_geometry;
     double m_tolerance;
