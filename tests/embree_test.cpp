@@ -153,11 +153,27 @@ bool is_grazing(const Geometry& g, float scale, const Ray& ray, const Hit& hit) 
     return !(cos >= kCosEps);
 }
 
-bool identical(const Ray& ray, float scale, const Hit& a, const Hit& b) {
+// A polygon's vertices, stored as floats, lie within its thickness of its
+// plane; Embree's triangles and our plane may each sit anywhere in that slab,
+// so along a glancing ray their hits may part by twice the thickness over the
+// cosine.
+double plane_uncertainty(const Geometry& g, const Ray& ray, const Hit& hit) {
+    if (g.type(hit.prim) != PrimType::Polygon) return 0.0;
+    const Polygon& p = g.polygon(hit.prim);
+    double thickness = 0.0;
+    for (const Vec3& v : g.polygon_vertices(hit.prim))
+        thickness = std::max(thickness, std::abs(double(p.normal.dot(v)) - p.d));
+    return 2.0 * thickness / std::abs(double(p.normal.dot(ray.dir.normalized())));
+}
+
+bool identical(const Geometry& g, const Ray& ray, float scale, const Hit& a,
+               const Hit& b) {
     if (!a.valid() || !b.valid()) return a.valid() == b.valid();
     const float len = ray.dir.norm();
-    return a.prim == b.prim && std::abs(a.t - b.t) * len <=
-                                   kRelT * std::max(a.t, b.t) * len + kAbsDist * scale;
+    return a.prim == b.prim &&
+           std::abs(a.t - b.t) * len <= kRelT * std::max(a.t, b.t) * len +
+                                            kAbsDist * scale +
+                                            plane_uncertainty(g, ray, a);
 }
 
 std::string describe(const Ray& r) {
@@ -186,7 +202,7 @@ class CrossCheck {
             ++m_hits;
             if (is_grazing(m_g, m_scale, ray, ours)) ++m_grazing_hits;
         }
-        if (identical(ray, m_scale, ours, theirs)) return;
+        if (identical(m_g, ray, m_scale, ours, theirs)) return;
         ++m_mismatches;
         if (is_grazing(m_g, m_scale, ray, ours) || is_grazing(m_g, m_scale, ray, theirs))
             return;
@@ -266,13 +282,13 @@ using Rng = std::mt19937_64;
 
 Vec3 uniform_in(Rng& rng, const Vec3& lo, const Vec3& hi) {
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    return lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo);
+    return lo + Vec3{u(rng), u(rng), u(rng)}.cwiseProduct(hi - lo);  // braces: in order
 }
 
 Vec3 random_unit(Rng& rng) {
     std::normal_distribution<float> n(0.0f, 1.0f);
     Vec3 v;
-    do v = Vec3(n(rng), n(rng), n(rng));
+    do v = Vec3{n(rng), n(rng), n(rng)};
     while (v.squaredNorm() < 1e-6f);
     return v.normalized();
 }
@@ -306,10 +322,12 @@ Geometry random_soup(Rng& rng, int kinds, int count) {
         const Vec3 c = uniform_in(rng, Vec3::Zero(), Vec3::Ones());
         const float size = 0.03f + 0.15f * u(rng);
         switch (kind) {
-            case kTriangles:
-                g.add_triangle(c + size * random_unit(rng), c + size * random_unit(rng),
-                               c + size * random_unit(rng));
+            case kTriangles: {
+                const Vec3 a = c + size * random_unit(rng), b = c + size * random_unit(rng),
+                           d = c + size * random_unit(rng);
+                g.add_triangle(a, b, d);
                 break;
+            }
             case kPolygons: {
                 const int n =
                     (rng() % 4 == 0) ? 144 : 4 + 2 * static_cast<int>(rng() % 10);
