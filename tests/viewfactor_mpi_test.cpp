@@ -23,9 +23,6 @@ std::string read(const fs::path& p) {
 }
 
 TEST(ViewFactorMpi, TwoRanksWriteTheSameFiles) {
-#if defined(__SANITIZE_ADDRESS__)
-    GTEST_SKIP() << "Open MPI under AddressSanitizer reports its own leaks; skipped";
-#endif
     if (run_command("command -v mpirun").status != 0)
         GTEST_SKIP() << "mpirun not found (install libopenmpi-dev); skipped";
     const fs::path dir =
@@ -44,8 +41,10 @@ TEST(ViewFactorMpi, TwoRanksWriteTheSameFiles) {
     const lcts::test::RunResult one = run_command(
         radiosity_binary() + " viewfactors " + scene + outputs("one") + " --threads 1");
     ASSERT_EQ(one.status, 0) << one.output;
+    // Open MPI never frees some of its own allocations: under the sanitizers
+    // the ranks run without leak detection (every other check stays on).
     const lcts::test::RunResult two =
-        run_command("mpirun -np 2 --oversubscribe --allow-run-as-root " +
+        run_command("ASAN_OPTIONS=detect_leaks=0 mpirun -np 2 --oversubscribe --allow-run-as-root " +
                     radiosity_binary() + " viewfactors " + scene + outputs("two") +
                     " --threads 1");
     ASSERT_EQ(two.status, 0) << two.output;
