@@ -43,8 +43,12 @@ foreach(source ${LCTS_TEST_SOURCES})
     endif()
   endforeach()
   math(EXPR timeout "${timeout} * ${LCTS_TIMEOUT_FACTOR}")
+  set(properties TIMEOUT ${timeout})
+  if(name STREQUAL "radiosity_reference_test")  # .ci/run leaves it out of the sanitizer run
+    list(APPEND properties LABELS reference)
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${timeout})
+    DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 PROPERTIES ${properties})
 endforeach()
 
 # The picture test reads the OpenEXR files back with OpenEXR itself.
