@@ -108,7 +108,7 @@ void surface_segments(const Geometry& g, int n, std::vector<Ray>& rays,
         r.tmin = 0.0f;
         r.tmax = 1.0f;
         rays.push_back(r);
-        ignore.push_back(IgnorePrims{{p, q}});
+        ignore.push_back(IgnorePrims{p, q});
     }
 }
 

@@ -58,8 +58,8 @@ EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
         return out;
     }
     lcts::VisibilityQuery q;
-    q.receiver = {er.corners(), pr.prim};
-    q.source = {es.corners(), ps.prim};
+    q.receiver = {er.corners(), pr.prim, pr.twin};
+    q.source = {es.corners(), ps.prim, ps.twin};
     q.samples = m_params.rays;
     q.seed = seed;
     q.parent = parent;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lcts/geometry/polygon.h"
+#include "lcts/geometry/twins.h"
 #include "lcts/scene/error.h"
 #include "radiosity/footprints.h"
 
@@ -111,12 +112,15 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
     const double tolerance =
         1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
     FootprintFinder finder(g, tolerance);
+    const std::vector<std::uint32_t> twins =
+        lcts::back_to_back_twins(g, static_cast<float>(tolerance));
     for (std::uint32_t prim = 0; prim < g.size(); ++prim) {
         const lcts::PrimType type = g.type(prim);
         if (type == lcts::PrimType::Sphere || type == lcts::PrimType::Cone) continue;
         check_material(scene, prim);
         InputPatch proto;
         proto.prim = prim;
+        proto.twin = twins[prim];
         proto.material = scene.prim_material[prim];
         const lcts::Material& m = scene.materials[proto.material];
         proto.reflectance = m.reflectance;

@@ -17,6 +17,7 @@ struct InputPatch {
     std::array<lcts::Vec3, 4> v{};
     int count = 3;
     std::uint32_t prim = lcts::kNoPrimitive;  ///< source primitive id
+    std::uint32_t twin = lcts::kNoPrimitive;  ///< prim's back-to-back twin, if any
     std::uint32_t material = 0;               ///< index into Scene::materials
     lcts::Vec3 normal = lcts::Vec3::UnitZ();  ///< unit normal
     double area = 0.0;
@@ -35,7 +36,9 @@ struct InputPatch {
 /// make no patches (they only occlude). Zero-area pieces are dropped. A piece
 /// of a two-sided material (lcts::Material::two_sided) is followed by its
 /// back: the same piece reversed, on the same primitive, so that each side is
-/// one element that emits and receives on its own.
+/// one element that emits and receives on its own. Each patch names its
+/// primitive's back-to-back twin (lcts::back_to_back_twins, the same
+/// tolerance), which its links' segments ignore.
 /// Throws lcts::InputError (file Scene::source, line Scene::prim_line of the
 /// primitive) when a used material's reflectance is outside [0,1) or its
 /// emission is negative or not finite.

@@ -554,15 +554,15 @@ TEST(Embree, MapsIdsAndHonoursSegmentsAndIgnores) {
     const Ray r{{0, 0, 0}, {0, 0, 1}, 0, kInfinity};
     EXPECT_EQ(embree.closest_hit(r).prim, s);
     EXPECT_FLOAT_EQ(embree.closest_hit(r).t, 4.0f);
-    EXPECT_EQ(embree.closest_hit(r, IgnorePrims{{s, kNoPrimitive}}).prim, q);
-    EXPECT_FLOAT_EQ(embree.closest_hit(r, IgnorePrims{{s, kNoPrimitive}}).t, 8.0f);
-    EXPECT_FALSE(embree.closest_hit(r, IgnorePrims{{s, q}}).valid());  // inside the tube
-    EXPECT_FALSE(embree.occluded(r, IgnorePrims{{s, q}}));
+    EXPECT_EQ(embree.closest_hit(r, IgnorePrims{s, kNoPrimitive}).prim, q);
+    EXPECT_FLOAT_EQ(embree.closest_hit(r, IgnorePrims{s, kNoPrimitive}).t, 8.0f);
+    EXPECT_FALSE(embree.closest_hit(r, IgnorePrims{s, q}).valid());  // inside the tube
+    EXPECT_FALSE(embree.occluded(r, IgnorePrims{s, q}));
     const Ray sideways{{-3, 0, 11}, {1, 0, 0}, 0, kInfinity};
     EXPECT_EQ(embree.closest_hit(sideways).prim, c);
     EXPECT_FLOAT_EQ(embree.closest_hit(sideways).t, 2.0f);
-    EXPECT_FALSE(embree.occluded(sideways, IgnorePrims{{c, kNoPrimitive}}));
-    EXPECT_TRUE(embree.occluded(sideways, IgnorePrims{{s, q}}));
+    EXPECT_FALSE(embree.occluded(sideways, IgnorePrims{c, kNoPrimitive}));
+    EXPECT_TRUE(embree.occluded(sideways, IgnorePrims{s, q}));
     EXPECT_FALSE(embree.occluded(Ray{{0, 0, 0}, {0, 0, 1}, 0, 3.9f}));
     EXPECT_FALSE(embree.occluded(Ray{{0, 0, 0}, {0, 0, 1}, 5, 4}));  // empty segment
     EXPECT_GE(embree.commit_seconds(), 0.0);
@@ -646,7 +646,7 @@ void check_scene(const std::filesystem::path& file, int res, int n_segments) {
             std::abs(geometric_normal(g, q, r.org).dot(r.dir)) <= kCosEps * len)
             continue;
         segs.push_back(r);
-        ignore.push_back(IgnorePrims{{p, q}});
+        ignore.push_back(IgnorePrims{p, q});
     }
     for (EmbreePath path : kPaths) {
         CrossCheck check(

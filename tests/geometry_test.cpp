@@ -5,6 +5,7 @@
 #include <random>
 
 #include "lcts/geometry/primitives.h"
+#include "lcts/geometry/twins.h"
 
 namespace lcts {
 namespace {
@@ -84,4 +85,36 @@ TEST(Geometry, ClippedBoundsAreConservative) {
 }
 
 }  // namespace
+// Back-to-back twins: the same place, opposite sides, any starting vertex and
+// float rounding within the tolerance; not a face on the same side, not a
+// parallel face a little apart, not a face of other size.
+TEST(Geometry, BackToBackTwins) {
+    Geometry g;
+    const Vec3 a(0, 0, 0), b(1, 0, 0), c(1, 1, 0), d(0, 1, 0);
+    const std::uint32_t quad = g.add_polygon(std::vector<Vec3>{a, b, c, d});
+    const std::uint32_t back = g.add_polygon(std::vector<Vec3>{c, b, a, d});
+    const std::uint32_t same_side = g.add_polygon(std::vector<Vec3>{b, c, d, a});
+    const std::uint32_t apart = g.add_polygon(std::vector<Vec3>{
+        d + Vec3(0, 0, 1e-3f), c + Vec3(0, 0, 1e-3f), b + Vec3(0, 0, 1e-3f),
+        a + Vec3(0, 0, 1e-3f)});
+    const std::uint32_t smaller =
+        g.add_polygon(std::vector<Vec3>{d, 0.5f * (b + c), b, a});
+    // A triangle pair from different first vertices (its stored edges round
+    // differently) and a sphere.
+    const Vec3 p(0.1f, 2.3f, 0.7f), q(1.9f, 2.9f, 0.3f), r(0.4f, 3.7f, 1.3f);
+    const std::uint32_t tri = g.add_triangle(p, q, r);
+    const std::uint32_t tri_back = g.add_triangle(q, p, r);
+    const std::uint32_t ball = g.add_sphere(Vec3(5, 5, 5), 1.0f);
+    const std::vector<std::uint32_t> twin = back_to_back_twins(g, 1e-5f);
+    ASSERT_EQ(twin.size(), g.size());
+    EXPECT_EQ(twin[quad], back);
+    EXPECT_EQ(twin[back], quad);  // the least id of quad and same_side
+    EXPECT_EQ(twin[same_side], back);
+    EXPECT_EQ(twin[apart], kNoPrimitive);
+    EXPECT_EQ(twin[smaller], kNoPrimitive);
+    EXPECT_EQ(twin[tri], tri_back);
+    EXPECT_EQ(twin[tri_back], tri);
+    EXPECT_EQ(twin[ball], kNoPrimitive);
+}
+
 }  // namespace lcts

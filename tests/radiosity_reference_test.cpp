@@ -271,8 +271,7 @@ Row form_factor_row(std::uint32_t i, const std::vector<RefElement>& mesh,
             live += point_ff[s] > 0.0 ? 1 : 0;
         }
         if (live == 0) continue;
-        lcts::IgnorePrims ignore;
-        ignore.ids = {patches[ri.patch].prim, patches[sj.patch].prim};
+        const lcts::IgnorePrims ignore(patches[ri.patch].prim, patches[sj.patch].prim);
         rt.occluded(rays, blocked, lcts::EmbreePath::Single, false,
                     std::span<const lcts::IgnorePrims>(&ignore, 1));
         double f = 0.0;

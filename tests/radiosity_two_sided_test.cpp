@@ -153,15 +153,30 @@ TEST(TwoSided, TwoSidedPanelMatchesAnOffsetPair) {
     }
 }
 
-// Known defect, disabled until the oracles ignore a link's back-to-back twin:
-// two one-sided primitives back to back at the same place (allowed by the
-// loaders: the two sides of a thin panel) block each other's segments, which
-// start on the shared plane, so about 18% of the emitted power is lost.
-TEST(TwoSided, DISABLED_BackToBackPairDoesNotShadowItself) {
-    const SceneBuilder pair = panel_scene(false, 0.0f);
-    const lcts::KdTree tree(pair.scene.geometry, lcts::KdBuildParams::standard());
-    const Solution sol = solve(pair.scene, quick_params(), &tree);
-    EXPECT_LT(std::abs(sol.stats.escaped), 0.02 * sol.stats.emitted);
+// Two one-sided primitives back to back at the same place (the two faces of a
+// thin panel, which the loaders keep) do not block each other's segments,
+// which start on the shared plane: each link ignores its ends' twins. Before,
+// about 18 % of the emitted power was lost here. It matches the two-sided
+// panel, for every oracle.
+TEST(TwoSided, BackToBackPairDoesNotShadowItself) {
+    const SceneBuilder one = panel_scene(true, 0.0f), pair = panel_scene(false, 0.0f);
+    const lcts::KdTree tree_one(one.scene.geometry, lcts::KdBuildParams::standard());
+    const lcts::KdTree tree_pair(pair.scene.geometry, lcts::KdBuildParams::standard());
+    for (const auto& [method, name] : lcts::kVisibilityMethodNames) {
+        SCOPED_TRACE(std::string(name));
+        SolverParams p = quick_params();
+        p.visibility = method;
+        const Solution s1 = solve(one.scene, p, &tree_one);
+        const Solution s2 = solve(pair.scene, p, &tree_pair);
+        ASSERT_EQ(s2.patches.size(), 8u);
+        EXPECT_EQ(s2.patches[6].twin, s2.patches[7].prim);
+        EXPECT_EQ(s2.patches[7].twin, s2.patches[6].prim);
+        for (std::uint32_t side = 6; side < 8; ++side)
+            EXPECT_NEAR(s2.elements[side].radiosity.x(), s1.elements[side].radiosity.x(),
+                        0.02f * s1.elements[side].radiosity.x())
+                << "side " << side;
+        EXPECT_LT(std::abs(s2.stats.escaped), 0.02 * s2.stats.emitted);
+    }
 }
 
 }  // namespace

@@ -195,10 +195,11 @@ inline std::string check_ray(const KdTree& tree, const Ray& ray,
     if (ar != ref_any) out += " any_hit_rope " + std::to_string(ar);
     if (!out.empty()) {
         std::snprintf(buf, sizeof buf,
-                      " ray org (%a, %a, %a) dir (%a, %a, %a) t [%a, %a] ignore %u %u",
+                      " ray org (%a, %a, %a) dir (%a, %a, %a) t [%a, %a] ignore %u %u %u %u",
                       ray.org.x(), ray.org.y(), ray.org.z(), ray.dir.x(), ray.dir.y(),
                       ray.dir.z(), static_cast<double>(ray.tmin),
-                      static_cast<double>(ray.tmax), ignore.ids[0], ignore.ids[1]);
+                      static_cast<double>(ray.tmax), ignore.ids()[0], ignore.ids()[1],
+                      ignore.ids()[2], ignore.ids()[3]);
         out += buf;
     }
     return out;

@@ -52,7 +52,7 @@ TEST_P(SpdTraverse, MatchesBruteForce) {
             }
         }
         IgnorePrims ignore;
-        if (i % 5 == 0) ignore.ids[0] = static_cast<std::uint32_t>(rng() % g.size());
+        if (i % 5 == 0) ignore = {static_cast<std::uint32_t>(rng() % g.size()), kNoPrimitive};
         for (const KdTree* tree : {&paper, &standard}) {
             const std::string err = test::check_ray(*tree, ray, ignore);
             if (!err.empty()) {

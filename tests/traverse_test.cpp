@@ -178,9 +178,9 @@ void cross_check(const Geometry& g, std::uint32_t seed, int rays, const char* sc
             IgnorePrims ignore;
             if (i % 4 == 0) {
                 TraversalCounters c;
-                ignore.ids[0] = closest_hit_brute(g, ray, c).prim;
-                ignore.ids[1] =
-                    std::uniform_int_distribution<std::uint32_t>(0, g.size() - 1)(rng);
+                const std::uint32_t hit = closest_hit_brute(g, ray, c).prim;
+                ignore = {hit,
+                          std::uniform_int_distribution<std::uint32_t>(0, g.size() - 1)(rng)};
             }
             const std::string err = test::check_ray(tree, ray, ignore);
             if (!err.empty()) {
@@ -280,8 +280,7 @@ TEST(Traverse, SegmentInASplitPlaneMeetsAnEdge) {
                   {0.8444134f, -1.1920929e-07f, 0.637375593f},
                   0.0f,
                   1.0f};
-    IgnorePrims ignore;
-    ignore.ids = {104, 55};  // the link's own two faces
+    const IgnorePrims ignore(104, 55);  // the link's own two faces
     TraversalCounters c;
     ASSERT_TRUE(any_hit_brute(scene.geometry, ray, c, ignore));
     EXPECT_TRUE(any_hit(tree, ray, c, ignore));

@@ -52,8 +52,7 @@ TEST(VisibilityOracle, BackendsMatchBruteForceOnTheSameSegments) {
         std::vector<double> weight(64);
         link_segments(q.receiver, q.source, 64, q.seed, segs);
         segment_weights(q.receiver, q.source, segs, weight);
-        IgnorePrims ignore;
-        ignore.ids = {recv, src};
+        const IgnorePrims ignore(recv, src);
         std::vector<std::uint8_t> blocked(64);
         TraversalCounters tc;
         for (int i = 0; i < 64; ++i) blocked[i] = any_hit_brute(g, segs[i], tc, ignore);
@@ -129,8 +128,7 @@ TEST(VisibilityOracle, SamplesBehindTheReceiverDoNotCountAsBlocked) {
     link_segments(q.receiver, q.source, 64, q.seed, segs);
     // The case the weights are for: many segments end behind the face and
     // some of those pass through the block's far side.
-    IgnorePrims ignore;
-    ignore.ids = {face_id, floor_id};
+    const IgnorePrims ignore(face_id, floor_id);
     TraversalCounters tc;
     int behind = 0, blocked = 0;
     for (const Ray& ray : segs) {

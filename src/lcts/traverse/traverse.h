@@ -23,6 +23,7 @@
 // the true crossing of a cell boundary (e.g. grazing polygons nearly parallel to
 // the ray, in a cell other than the one holding them).
 
+#include <algorithm>
 #include <array>
 
 #include "lcts/geometry/primitives.h"
@@ -31,10 +32,27 @@
 
 namespace lcts {
 
-/// Primitives a query ignores (e.g. the two patches of a visibility link).
-struct IgnorePrims {
-    std::array<std::uint32_t, 2> ids{kNoPrimitive, kNoPrimitive};
-    bool contains(std::uint32_t p) const { return p == ids[0] || p == ids[1]; }
+/// Primitives a query ignores (e.g. the two patches of a visibility link and
+/// their back-to-back twins); kNoPrimitive entries ignore nothing.
+class IgnorePrims {
+  public:
+    IgnorePrims() = default;
+    IgnorePrims(std::uint32_t a, std::uint32_t b, std::uint32_t c = kNoPrimitive,
+                std::uint32_t d = kNoPrimitive)
+        : m_ids{a, b, c, d} {}
+    bool contains(std::uint32_t p) const {
+        return p == m_ids[0] || p == m_ids[1] || p == m_ids[2] || p == m_ids[3];
+    }
+    const std::array<std::uint32_t, 4>& ids() const { return m_ids; }
+    /// True when it ignores no primitive.
+    bool empty() const {
+        return std::all_of(m_ids.begin(), m_ids.end(),
+                           [](std::uint32_t id) { return id == kNoPrimitive; });
+    }
+
+  private:
+    std::array<std::uint32_t, 4> m_ids{kNoPrimitive, kNoPrimitive, kNoPrimitive,
+                                       kNoPrimitive};
 };
 
 /// Closest hit in [ray.tmin, ray.tmax] by TA_B^rec; an invalid Hit on a miss,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 
+#include "lcts/geometry/twins.h"
 #include "lcts/util/timer.h"
 #include "lcts/viewfactor/polygon_form_factor.h"
 
@@ -20,10 +21,11 @@ struct Poly {
     std::vector<Vec3> f;
     std::vector<Vec3d> d;
     std::uint32_t prim = kNoPrimitive;
+    std::uint32_t twin = kNoPrimitive;  // prim's back-to-back twin, if any
     double area = 0.0;
 };
 
-Poly make_poly(std::vector<Vec3d> d, std::uint32_t prim) {
+Poly make_poly(std::vector<Vec3d> d, std::uint32_t prim, std::uint32_t twin) {
     Poly p;
     // The oracle samples a copy shrunk by 1e-5 of its size toward the
     // centroid, so no segment ends within rounding of a neighbour sharing an
@@ -36,6 +38,7 @@ Poly make_poly(std::vector<Vec3d> d, std::uint32_t prim) {
     p.area = polygon_area(d);
     p.d = std::move(d);
     p.prim = prim;
+    p.twin = twin;
     return p;
 }
 
@@ -75,7 +78,7 @@ std::pair<Poly, Poly> split(const Poly& p) {
             b.push_back(m);
         }
     }
-    return {make_poly(std::move(a), p.prim), make_poly(std::move(b), p.prim)};
+    return {make_poly(std::move(a), p.prim, p.twin), make_poly(std::move(b), p.prim, p.twin)};
 }
 
 struct PairResult {
@@ -100,8 +103,8 @@ class Refiner {
                 const OracleState* parent, std::uint64_t seed, PairResult& out,
                 Work& work) const {
         VisibilityQuery q;
-        q.receiver = {r.f, r.prim};
-        q.source = {s.f, s.prim};
+        q.receiver = {r.f, r.prim, r.twin};
+        q.source = {s.f, s.prim, s.twin};
         q.samples = m_params.rays;
         q.seed = seed;
         q.parent = parent;
@@ -215,12 +218,15 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
     m.F.assign(n * n, 0.0);
     m.bound.assign(n * n, 0.0);
 
+    // The two one-sided faces of a thin panel do not shadow each other.
+    const std::vector<std::uint32_t> twins =
+        back_to_back_twins(geometry, 1e-6f * std::max(1e-30f, geometry.bounds().extent().maxCoeff()));
     std::vector<Poly> pieces;
     pieces.reserve(np);
     for (const SurfacePiece& p : set.pieces) {
         std::vector<Vec3d> d;
         for (const Vec3& v : p.vertices) d.push_back(v.cast<double>());
-        pieces.push_back(make_poly(std::move(d), p.prim));
+        pieces.push_back(make_poly(std::move(d), p.prim, twins[p.prim]));
     }
 
     // Pass 1: exact unoccluded exchange areas of every piece pair p < q.

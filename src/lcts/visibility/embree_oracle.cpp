@@ -13,8 +13,7 @@ VisibilityAnswer EmbreeOracle::query(const VisibilityQuery& q,
         return {};
     }
     const LinkSamples s = link_samples(q);
-    IgnorePrims ignore;
-    ignore.ids = {q.receiver.prim, q.source.prim};
+    const IgnorePrims ignore = ignored_primitives(q);
     m_scene->occluded(s.segments, s.blocked, EmbreePath::Packet16, /*coherent=*/true,
                       std::span<const IgnorePrims>(&ignore, 1));
     counters.rays += s.segments.size();

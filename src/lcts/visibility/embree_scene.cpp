@@ -50,7 +50,7 @@ struct QueryContext {
 
 bool ignores_anything(std::span<const IgnorePrims> ignore) {
     for (const IgnorePrims& ig : ignore)
-        if (ig.ids[0] != kNoPrimitive || ig.ids[1] != kNoPrimitive) return true;
+        if (!ig.empty()) return true;
     return false;
 }
 

@@ -108,13 +108,12 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(const LinkPolygon& receiver
     return state;
 }
 
-bool HlctsOracle::cut_holds_only(const Lcts& cut, std::uint32_t a,
-                                 std::uint32_t b) const {
+bool HlctsOracle::cut_holds_only(const Lcts& cut, const IgnorePrims& ignored) const {
     for (const LctsEntry& e : cut.entries()) {
         if (!e.leaf) return false;
         if (e.empty) continue;
         for (std::uint32_t p : m_tree->leaf_prims(e.node))
-            if (p != a && p != b) return false;
+            if (!ignored.contains(p)) return false;
     }
     return true;
 }
@@ -129,7 +128,7 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
     counters.state_bytes += state->bytes();
     VisibilityAnswer answer;
     if (q.want_state) answer.state = state;
-    if (q.samples <= 0 || cut_holds_only(state->cut, q.receiver.prim, q.source.prim)) {
+    if (q.samples <= 0 || cut_holds_only(state->cut, ignored_primitives(q))) {
         ++counters.links_without_rays;
         return answer;
     }

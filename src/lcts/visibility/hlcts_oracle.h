@@ -72,7 +72,9 @@ class HlctsOracle final : public VisibilityOracle {
                                             OracleCounters& counters) const;
 
   private:
-    bool cut_holds_only(const Lcts& cut, std::uint32_t a, std::uint32_t b) const;
+    /// True when every cell of the cut is a leaf holding only `ignored`
+    /// primitives (or none): no segment can be blocked.
+    bool cut_holds_only(const Lcts& cut, const IgnorePrims& ignored) const;
 
     const KdTree* m_tree;
     LctsFlags m_flags;

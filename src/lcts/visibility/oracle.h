@@ -47,11 +47,18 @@ std::string_view method_name(VisibilityMethod method);
 std::optional<VisibilityMethod> parse_method(std::string_view name);
 
 /// One end of a link: a convex planar polygon (3 or more vertices, in order,
-/// non-zero area) lying on scene primitive `prim`. Segment queries ignore
-/// `prim` by id (no epsilon offsets). The span must outlive the query.
+/// non-zero area) lying on scene primitive `prim`. `twin` is a primitive back
+/// to back with `prim` at the same place (the other side of a thin panel made
+/// of two one-sided faces; back_to_back_twins), or kNoPrimitive. Segment
+/// queries ignore both by id (no epsilon offsets). The span must outlive the
+/// query.
 struct LinkPolygon {
     std::span<const Vec3> vertices;
     std::uint32_t prim = kNoPrimitive;
+    std::uint32_t twin = kNoPrimitive;
+
+    /// True when `p` is the primitive the polygon lies on or its twin.
+    bool lies_on(std::uint32_t p) const { return p == prim || p == twin; }
 };
 
 /// Opaque per-link backend state (e.g. an HLCTS or a shaft candidate list).
@@ -224,16 +231,20 @@ struct LinkSamples {
 };
 LinkSamples link_samples(const VisibilityQuery& q);
 
+/// The primitives the query's segments ignore: both ends' and their twins.
+inline IgnorePrims ignored_primitives(const VisibilityQuery& q) {
+    return {q.receiver.prim, q.receiver.twin, q.source.prim, q.source.twin};
+}
+
 /// Casts the query's sample segments, one `occluded(ray, ignore, counters)`
-/// call each (`ignore` holds the link's two primitives), and returns their
+/// call each (`ignore`: ignored_primitives), and returns their
 /// weighted_visibility; adds the rays, traversal steps and intersection tests
 /// to `counters`. The shared loop of the backends that trace every segment.
 template <class Occluded>
 float cast_link_segments(const VisibilityQuery& q, OracleCounters& counters,
                          Occluded&& occluded) {
     const LinkSamples s = link_samples(q);
-    IgnorePrims ignore;
-    ignore.ids = {q.receiver.prim, q.source.prim};
+    const IgnorePrims ignore = ignored_primitives(q);
     TraversalCounters tc;
     for (std::size_t i = 0; i < s.segments.size(); ++i)
         s.blocked[i] = occluded(s.segments[i], ignore, tc) ? 1 : 0;

@@ -163,7 +163,7 @@ void ShaftOracle::collect(const LinkPolygon& receiver, const LinkPolygon& source
     out.blockers.clear();
     out.boundary.clear();
     for (std::uint32_t p : gathered) {
-        if (p == receiver.prim || p == source.prim) continue;
+        if (receiver.lies_on(p) || source.lies_on(p)) continue;
         if (shaft.classify(g.bounds(p)) == ShaftSide::Outside) continue;
         // A planar primitive whose plane has both polygons on one side can be
         // met only at a segment's end point: a boundary candidate.
