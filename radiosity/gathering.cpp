@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "radiosity/clusters.h"
 #include "radiosity/parallel_each.h"
 
 namespace radiosity {
@@ -44,17 +45,39 @@ Vec3 push_pull(Solution& sol, std::uint32_t id, const Vec3& down, double floor,
 double gather_and_push_pull(Solution& sol, double floor) {
     std::vector<Element>& el = sol.elements;
     // Jacobi gather: every receiver reads the previous iteration's B.
+    auto gather_from_nodes = [&](const std::vector<Link>& links, Vec3d& g) {
+        for (const Link& l : links)
+            g += static_cast<double>(l.transport()) *
+                 node_radiosity(sol, l.source).cast<double>();
+    };
     parallel_each(el.size(), [&](std::size_t r) {
         Vec3d g = Vec3d::Zero();
         for (const Link& l : sol.links[r])
             g += static_cast<double>(l.transport()) *
                  el[l.source].radiosity.cast<double>();
+        if (r < sol.links_from_clusters.size()) gather_from_nodes(sol.links_from_clusters[r], g);
         el[r].gathered = g.cast<float>();
     });
+    std::vector<Cluster>& clusters = sol.clusters;
+    parallel_each(clusters.size(), [&](std::size_t c) {
+        Vec3d g = Vec3d::Zero();
+        gather_from_nodes(sol.links_to_clusters[c], g);
+        clusters[c].gathered = g.cast<float>();
+    });
+    // Push through the clusters (parents come first), then the patches.
+    std::vector<Vec3> down(clusters.size());
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+        const std::int32_t parent = clusters[c].parent;
+        down[c] = clusters[c].gathered;
+        if (parent >= 0) down[c] += down[static_cast<std::size_t>(parent)];
+    }
     std::vector<double> change(sol.patches.size(), 0.0);
     parallel_each(sol.patches.size(), [&](std::size_t p) {
-        push_pull(sol, static_cast<std::uint32_t>(p), Vec3::Zero(), floor, change[p]);
+        const std::int32_t c = p < sol.patch_cluster.size() ? sol.patch_cluster[p] : -1;
+        const Vec3 h = c >= 0 ? down[static_cast<std::size_t>(c)] : Vec3::Zero();
+        push_pull(sol, static_cast<std::uint32_t>(p), h, floor, change[p]);
     });
+    pull_cluster_radiosity(sol);
     double worst = 0.0;
     for (double c : change) worst = std::max(worst, c);
     return worst;
@@ -73,6 +96,7 @@ void compute_energy(Solution& sol, double floor) {
     gather_and_push_pull(sol, floor);
     Vec3d delivered = Vec3d::Zero(), absorbed = Vec3d::Zero();
     for (const Element& e : el) delivered += e.area * e.gathered.cast<double>();
+    for (const Cluster& c : sol.clusters) delivered += c.area * c.gathered.cast<double>();
     for (std::uint32_t id : leaves) {
         const Element& e = el[id];
         const Vec3d one_minus_rho =

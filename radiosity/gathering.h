@@ -1,14 +1,17 @@
 #pragma once
-// Transport over the links: a Jacobi gather, push–pull through the element
-// quadtree (Hanrahan et al. 1991 §4), and the energy balance of a solution.
+// Transport over the links: a Jacobi gather, push–pull through the cluster
+// hierarchy and the element quadtrees (Hanrahan et al. 1991 §4), and the
+// energy balance of a solution.
 
 #include "radiosity/solver.h"
 
 namespace radiosity {
 
-/// One iteration: every element gathers irradiance over its links from the
-/// previous iteration's radiosity, then each patch's quadtree pushes it down
-/// (leaves: B = E + ρ·H) and pulls area-averaged B up. Returns the largest
+/// One iteration: every element and cluster gathers irradiance over its links
+/// from the previous iteration's radiosity, then the clusters push it down to
+/// their patches, each patch's quadtree pushes it on to its leaves
+/// (B = E + ρ·H), and area-averaged B is pulled up the quadtrees and the
+/// clusters. Returns the largest
 /// relative change of a leaf's radiosity channel, changes below `floor`
 /// counting relative to `floor`.
 double gather_and_push_pull(Solution& sol, double floor);

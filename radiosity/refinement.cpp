@@ -87,6 +87,16 @@ void Refinement::link_patches() {
     });
 }
 
+void Refinement::add_link_lists() {
+    m_sol.links.resize(m_sol.elements.size());
+    m_states.resize(m_sol.elements.size());
+}
+
+void Refinement::add_link(std::uint32_t receiver, EvaluatedLink&& l) {
+    m_sol.links[receiver].push_back(std::move(l.link));
+    m_states[receiver].push_back(std::move(l.state));
+}
+
 std::vector<std::vector<std::uint8_t>> Refinement::decide(
     bool& any, std::vector<std::uint8_t>& split) const {
     const std::vector<Element>& el = m_sol.elements;

@@ -30,6 +30,11 @@ class Refinement {
     /// Links every patch to every patch it faces (in parallel), reporting
     /// progress per receiver patch.
     void link_patches();
+    /// Sizes the link lists to the elements, for a solve whose links come
+    /// through add_link (clustering) rather than link_patches.
+    void add_link_lists();
+    /// Adds link receiver ← l.link.source (element ids) with its oracle state.
+    void add_link(std::uint32_t receiver, EvaluatedLink&& l);
     /// One refinement round; false when no link needed refining or when the
     /// round would exceed SolverParams::max_memory (budget_reached()).
     bool round();

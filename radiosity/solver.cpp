@@ -1,12 +1,16 @@
 #include "radiosity/solver.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "lcts/scene/error.h"
 #include "lcts/util/memory.h"
 #include "lcts/util/progress.h"
 #include "lcts/util/threads.h"
 #include "lcts/util/timer.h"
+#include "radiosity/cluster_links.h"
+#include "radiosity/cluster_refinement.h"
+#include "radiosity/clusters.h"
 #include "radiosity/elements.h"
 #include "radiosity/gathering.h"
 #include "radiosity/link_evaluation.h"
@@ -41,7 +45,14 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
     make_root_elements(sol);
     LinkEvaluator evaluator(sol, params, *oracle, min_area, plane_tol);
     Refinement refinement(sol, params, evaluator, power, min_area, floor);
-    if (params.max_memory > 0) {
+    std::optional<ClusterLinkEvaluator> cluster_evaluator;
+    std::optional<ClusterRefinement> clustering;
+    if (params.clustering) {
+        build_clusters(sol, plane_tol);
+        cluster_evaluator.emplace(sol, params, *oracle, plane_tol);
+        clustering.emplace(sol, params, *cluster_evaluator, evaluator, refinement, power);
+    }
+    if (params.max_memory > 0 && !clustering) {
         const double need = refinement.estimate_patch_links_bytes();
         if (need > static_cast<double>(params.max_memory))
             throw lcts::InputError(
@@ -54,7 +65,10 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
                     "square of their number; use a coarser scene");
     }
     clock.restart();
-    refinement.link_patches();
+    if (clustering)
+        clustering->link_root();
+    else
+        refinement.link_patches();
     st.seconds_refine += clock.seconds();
     double change = 1.0;
     {
@@ -69,7 +83,8 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
             }
             st.seconds_solve += clock.seconds();
             clock.restart();
-            const bool refined = refinement.round();
+            bool refined = refinement.round();
+            if (clustering) refined = clustering->round() || refined;
             st.seconds_refine += clock.seconds();
             bar.advance();
             if (!refined) break;
@@ -80,6 +95,7 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
     st.budget_reached = refinement.budget_reached();
     st.estimated_bytes = refinement.estimated_bytes();
     refinement.finish();
+    if (clustering) clustering->finish();
 
     clock.restart();
     {
@@ -101,7 +117,12 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
     st.seconds_solve += clock.seconds();
 
     st.visibility = evaluator.counters();
-    st.seconds_visibility = evaluator.visibility_seconds() / std::max(1, st.threads);
+    double visibility_seconds = evaluator.visibility_seconds();
+    if (cluster_evaluator) {
+        st.visibility += cluster_evaluator->counters();
+        visibility_seconds += cluster_evaluator->visibility_seconds();
+    }
+    st.seconds_visibility = visibility_seconds / std::max(1, st.threads);
 }
 
 }  // namespace
@@ -119,6 +140,10 @@ Solution solve(const lcts::Scene& scene, const SolverParams& params,
     st.elements = sol.elements.size();
     st.leaves = sol.leaves().size();
     for (const auto& l : sol.links) st.links += l.size();
+    st.clusters = sol.clusters.size();
+    for (const auto& l : sol.links_to_clusters) st.cluster_links += l.size();
+    for (const auto& l : sol.links_from_clusters) st.cluster_links += l.size();
+    st.links += st.cluster_links;
     return sol;
 }
 

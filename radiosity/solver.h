@@ -66,6 +66,12 @@ struct SolverParams {
     /// Record per link what the oracle based its answer on (Link::detail), for
     /// the links file. Changes no answer; costs memory only when set.
     bool keep_link_details = false;
+    /// Volume clustering (Sillion 1995, isotropic clusters): a cluster
+    /// hierarchy over the patches and links between clusters, a cluster and a
+    /// patch, and patches, refined from one root–root self link instead of
+    /// linking every pair of facing patches. Off: the all-pairs initial
+    /// linking (see docs/design-notes.md, "Clustering").
+    bool clustering = false;
 };
 
 /// A quadtree element: a convex triangle or quad of one patch. Corners carry
@@ -108,9 +114,40 @@ struct Link {
     float transport() const { return form_factor * visibility; }
 };
 
+/// A node of the cluster hierarchy: a cluster (kClusterNode | index into
+/// Solution::clusters) or an input patch (its root element id).
+using NodeId = std::uint32_t;
+inline constexpr NodeId kClusterNode = 0x80000000u;
+inline bool is_cluster(NodeId n) { return (n & kClusterNode) != 0; }
+inline std::uint32_t node_index(NodeId n) { return n & ~kClusterNode; }
+
+/// A cluster: the patches of Solution::cluster_patches[first, first + count),
+/// split into two children (clusters or patches). Parents come before their
+/// children in Solution::clusters; cluster 0 is the root.
+struct Cluster {
+    lcts::Aabb box;             ///< bounds of its patches' vertices
+    double area = 0.0;          ///< Σ of its patches' areas
+    std::array<NodeId, 2> children{};
+    std::int32_t parent = -1;   ///< cluster index, -1 for the root
+    std::uint32_t first = 0, count = 0;
+    /// All its patches lie in one plane (within the plane tolerance) and face
+    /// one way, `normal`; such a cluster exchanges nothing with what lies on or
+    /// behind that plane.
+    bool planar = false;
+    lcts::Vec3 normal = lcts::Vec3::UnitZ();
+    float offset = 0.0f;  ///< normal · x of the plane
+    std::uint64_t key = 0;  ///< seeds the samples of its links
+
+    lcts::Vec3 radiosity = lcts::Vec3::Zero();  ///< area average of its patches' B
+    lcts::Vec3 gathered = lcts::Vec3::Zero();   ///< irradiance over its own links
+};
+
 /// Figures of one solve (timings are wall-clock seconds).
 struct SolveStats {
     std::size_t leaves = 0, elements = 0, links = 0;
+    /// With clustering: clusters, and the links (counted in `links` too) with
+    /// a cluster at one end or both.
+    std::size_t clusters = 0, cluster_links = 0;
     int refinement_rounds = 0, iterations = 0;
     double final_change = 0.0;
     lcts::OracleCounters visibility;
@@ -134,6 +171,15 @@ struct Solution {
     std::vector<InputPatch> patches;
     std::vector<Element> elements;
     std::vector<std::vector<Link>> links;  ///< indexed by receiver element
+    /// With clustering (empty otherwise): the hierarchy, its patch order, the
+    /// parent cluster of each patch (-1: none), and the links with a cluster at
+    /// one end, their `source` a NodeId: to each cluster, and to each patch's
+    /// root element from a cluster. Patch–patch links are in `links`.
+    std::vector<Cluster> clusters;
+    std::vector<std::uint32_t> cluster_patches;
+    std::vector<std::int32_t> patch_cluster;
+    std::vector<std::vector<Link>> links_to_clusters;
+    std::vector<std::vector<Link>> links_from_clusters;
     SolveStats stats;
     double total_area = 0.0;
 

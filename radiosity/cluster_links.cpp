@@ -1,0 +1,135 @@
+#include "radiosity/cluster_links.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "lcts/util/timer.h"
+#include "radiosity/clusters.h"
+#include "radiosity/elements.h"
+
+namespace radiosity {
+
+using lcts::Vec3;
+using lcts::Vec3d;
+
+ClusterLinkEvaluator::ClusterLinkEvaluator(const Solution& sol, const SolverParams& params,
+                                           const lcts::VisibilityOracle& oracle,
+                                           double plane_tol)
+    : m_sol(sol), m_params(params), m_oracle(oracle), m_plane_tol(plane_tol) {
+    m_cumulative_area.reserve(sol.cluster_patches.size() + 1);
+    double sum = 0.0;
+    m_cumulative_area.push_back(sum);
+    for (std::uint32_t p : sol.cluster_patches) {
+        sum += sol.patches[p].area;
+        m_cumulative_area.push_back(sum);
+    }
+}
+
+bool ClusterLinkEvaluator::exchanges(NodeId receiver, NodeId source) const {
+    // Whether node `a`, when planar, has some corner of `b`'s box in front.
+    auto sees = [&](NodeId a, NodeId b) {
+        Vec3 normal;
+        float offset = 0.0f;
+        if (is_cluster(a)) {
+            const Cluster& c = m_sol.clusters[node_index(a)];
+            if (!c.planar) return true;
+            normal = c.normal;
+            offset = c.offset;
+        } else {
+            const InputPatch& p = m_sol.patches[a];
+            normal = p.normal;
+            offset = p.normal.dot(p.v[0]);
+        }
+        const lcts::Aabb box = node_box(m_sol, b);
+        for (int k = 0; k < 8; ++k) {
+            const Vec3 corner((k & 1) ? box.hi.x() : box.lo.x(),
+                              (k & 2) ? box.hi.y() : box.lo.y(),
+                              (k & 4) ? box.hi.z() : box.lo.z());
+            if (normal.dot(corner) - offset > m_plane_tol) return true;
+        }
+        return false;
+    };
+    return sees(receiver, source) && sees(source, receiver);
+}
+
+float ClusterLinkEvaluator::transport_bound(NodeId receiver, NodeId source) const {
+    const lcts::Aabb a = node_box(m_sol, receiver), b = node_box(m_sol, source);
+    const Vec3d gap = (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec3::Zero()).cast<double>();
+    const double d2 = gap.squaredNorm();
+    const double bound = node_area(m_sol, source) / (std::numbers::pi * d2);
+    constexpr double kMax = std::numeric_limits<float>::max();
+    return d2 > 0.0 && bound < kMax ? static_cast<float>(bound) : static_cast<float>(kMax);
+}
+
+std::uint32_t ClusterLinkEvaluator::pick_patch(NodeId n, float u) const {
+    if (!is_cluster(n)) return n;
+    const Cluster& c = m_sol.clusters[node_index(n)];
+    const double lo = m_cumulative_area[c.first], hi = m_cumulative_area[c.first + c.count];
+    const double x = lo + static_cast<double>(u) * (hi - lo);
+    const auto begin = m_cumulative_area.begin() + c.first + 1;
+    const auto end = m_cumulative_area.begin() + c.first + c.count;
+    const auto i = static_cast<std::uint32_t>(std::upper_bound(begin, end, x) - begin);
+    return m_sol.cluster_patches[c.first + i];
+}
+
+Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
+    Link link;
+    link.source = source;
+    link.form_factor_max = transport_bound(receiver, source);
+    const std::uint64_t seed =
+        mix_keys(node_key(m_sol, receiver), node_key(m_sol, source)) ^ 0x7c3a1f5e9d2b4c61ull;
+    const int n = std::max(1, m_params.rays);
+    double kernel_sum = 0.0, weight = 0.0, open = 0.0;
+    lcts::OracleCounters& counters = m_counters.local();
+    double& seconds = m_vis_seconds.local();
+    for (int k = 0; k < n; ++k) {
+        std::uint64_t state = mix_keys(seed, static_cast<std::uint64_t>(k));
+        const std::uint32_t pr = pick_patch(receiver, lcts::uniform_float(state));
+        const std::uint32_t ps = pick_patch(source, lcts::uniform_float(state));
+        const Element& er = m_sol.elements[pr];
+        const Element& es = m_sol.elements[ps];
+        lcts::VisibilityQuery q;
+        q.receiver = {er.corners(), m_sol.patches[pr].prim};
+        q.source = {es.corners(), m_sol.patches[ps].prim};
+        q.samples = 1;
+        q.seed = lcts::splitmix64(state);
+        q.want_state = false;
+        lcts::Ray segment;
+        lcts::link_segments(q.receiver, q.source, 1, q.seed, {&segment, 1});
+        const Vec3d d = segment.dir.cast<double>();  // receiver → source
+        const double d2 = d.squaredNorm();
+        if (!(d2 > 0.0)) continue;
+        const double len = std::sqrt(d2);
+        const double cos_r = m_sol.patches[pr].normal.cast<double>().dot(d) / len;
+        const double cos_s = -m_sol.patches[ps].normal.cast<double>().dot(d) / len;
+        if (!(cos_r > 0.0 && cos_s > 0.0)) continue;
+        const double kernel = cos_r * cos_s / (std::numbers::pi * d2);
+        kernel_sum += kernel;
+        const lcts::Stopwatch clock;
+        const lcts::VisibilityAnswer a = m_oracle.query(q, counters);
+        seconds += clock.seconds();
+        weight += kernel;
+        open += kernel * static_cast<double>(a.visibility);
+    }
+    const double area = node_area(m_sol, source);
+    link.form_factor = static_cast<float>(area * kernel_sum / n);
+    link.form_factor_min = 0.0f;
+    link.visibility = weight > 0.0 ? static_cast<float>(open / weight) : 0.0f;
+    return link;
+}
+
+lcts::OracleCounters ClusterLinkEvaluator::counters() const {
+    lcts::OracleCounters sum;
+    m_counters.combine_each([&](const lcts::OracleCounters& c) { sum += c; });
+    return sum;
+}
+
+double ClusterLinkEvaluator::visibility_seconds() const {
+    double sum = 0.0;
+    m_vis_seconds.combine_each([&](double s) { sum += s; });
+    return sum;
+}
+
+}  // namespace radiosity
