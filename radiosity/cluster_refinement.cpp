@@ -17,6 +17,7 @@ ClusterRefinement::ClusterRefinement(Solution& sol, const SolverParams& params,
       m_evaluator(evaluator),
       m_elements(elements),
       m_threshold(params.eps * power),
+      m_least_radiosity(sol.total_area > 0.0 ? power / sol.total_area : 0.0),
       m_unseen_bound(std::min(1.0, 3.0 / std::max(1, params.rays))) {}
 
 void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link,
@@ -42,13 +43,17 @@ void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link,
     }
     if (link == nullptr && !m_clusters.exchanges(receiver, source)) return;
 
-    // Power bound: max_rgb(B_s) · T_bound · U · A_r, U as for element links.
-    const double b_s = node_radiosity(m_sol, source).maxCoeff();
+    // Power bound: max_rgb(B_s) · T_bound · U · A_r, U as for element links,
+    // B_s at least the scene's mean emitted exitance: a link from a source
+    // still dark is kept only where its transport could not carry much once
+    // light arrives (its estimate is unbounded where the ends nearly touch).
+    const double b_s =
+        std::max<double>(node_radiosity(m_sol, source).maxCoeff(), m_least_radiosity);
     const double a_r = node_area(m_sol, receiver);
     const double bound = link != nullptr
                              ? link->form_factor_max
                              : m_clusters.transport_bound(receiver, source);
-    const double err = b_s > 0.0 ? b_s * bound * a_r : 0.0;
+    const double err = b_s > 0.0 ? b_s * bound * a_r : 0.0;  // 0 · ∞ is 0
     if (link != nullptr) {
         const double seen = link->visibility > 0.0f ? 1.0 : m_unseen_bound;
         if (err * seen <= m_threshold) {

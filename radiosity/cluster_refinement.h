@@ -22,8 +22,8 @@ namespace radiosity {
 /// sol.links_from_clusters); patch–patch links it makes go to `elements`.
 class ClusterRefinement {
   public:
-    /// `power` is the total emitted power (Σ max_rgb(E)·A). All references
-    /// must outlive the refinement.
+    /// `power` is the total emitted power (Σ max_rgb(E)·A); sol.total_area
+    /// must be set. All references must outlive the refinement.
     ClusterRefinement(Solution& sol, const SolverParams& params,
                       ClusterLinkEvaluator& clusters, LinkEvaluator& evaluator,
                       Refinement& elements, double power);
@@ -57,7 +57,7 @@ class ClusterRefinement {
     ClusterLinkEvaluator& m_clusters;
     LinkEvaluator& m_evaluator;
     Refinement& m_elements;
-    double m_threshold, m_unseen_bound;
+    double m_threshold, m_least_radiosity, m_unseen_bound;
 };
 
 }  // namespace radiosity

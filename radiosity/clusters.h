@@ -11,7 +11,7 @@
 namespace radiosity {
 
 /// Builds sol.clusters, sol.cluster_patches and sol.patch_cluster over
-/// sol.patches (needs the root elements). No cluster for fewer than two
+/// sol.patches. No cluster for fewer than two
 /// patches. Each cluster's radiosity starts as the area average of its
 /// patches' emission. `plane_tol` (scene units) decides whether a cluster is
 /// planar.
