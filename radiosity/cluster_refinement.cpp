@@ -12,13 +12,11 @@ ClusterRefinement::ClusterRefinement(Solution& sol, const SolverParams& params,
                                      LinkEvaluator& evaluator, Refinement& elements,
                                      double power)
     : m_sol(sol),
-      m_params(params),
       m_clusters(clusters),
       m_evaluator(evaluator),
       m_elements(elements),
       m_threshold(params.eps * power),
-      m_least_radiosity(sol.total_area > 0.0 ? power / sol.total_area : 0.0),
-      m_unseen_bound(std::min(1.0, 3.0 / std::max(1, params.rays))) {}
+      m_least_radiosity(sol.total_area > 0.0 ? power / sol.total_area : 0.0) {}
 
 void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link,
                                Output& out) {
@@ -43,29 +41,21 @@ void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link,
     }
     if (link == nullptr && !m_clusters.exchanges(receiver, source)) return;
 
-    // Power bound: max_rgb(B_s) · T_bound · U · A_r, U as for element links,
-    // B_s at least the scene's mean emitted exitance: a link from a source
-    // still dark is kept only where its transport could not carry much once
-    // light arrives (its estimate is unbounded where the ends nearly touch).
+    // Power bound: max_rgb(B_s) · T_bound · A_r, B_s at least the scene's
+    // mean emitted exitance: a link from a source still dark is kept only
+    // where its transport could not carry much once light arrives (its
+    // estimate is unbounded where the ends nearly touch). Visibility does
+    // not lower the bound: a cluster link's few segments say little of a
+    // large cluster's shadows (docs/design-notes.md, "Clustering").
     const double b_s =
         std::max<double>(node_radiosity(m_sol, source).maxCoeff(), m_least_radiosity);
-    const double a_r = node_area(m_sol, receiver);
-    const double bound = link != nullptr
-                             ? link->form_factor_max
-                             : m_clusters.transport_bound(receiver, source);
-    const double err = b_s > 0.0 ? b_s * bound * a_r : 0.0;  // 0 · ∞ is 0
-    if (link != nullptr) {
-        const double seen = link->visibility > 0.0f ? 1.0 : m_unseen_bound;
-        if (err * seen <= m_threshold) {
-            out.kept.emplace_back(receiver, std::move(*link));
-            return;
-        }
-    } else if (err * m_unseen_bound <= m_threshold) {
-        Link l = m_clusters.evaluate(receiver, source);
-        if (err <= m_threshold || !(l.visibility > 0.0f)) {
-            out.kept.emplace_back(receiver, std::move(l));
-            return;
-        }
+    const double bound = link != nullptr ? link->form_factor_max
+                                         : m_clusters.transport_bound(receiver, source);
+    if (b_s * bound * node_area(m_sol, receiver) <= m_threshold) {
+        out.kept.emplace_back(receiver, link != nullptr
+                                            ? std::move(*link)
+                                            : m_clusters.evaluate(receiver, source));
+        return;
     }
 
     // Split the cluster end, the larger one when both are clusters.

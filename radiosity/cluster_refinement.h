@@ -53,11 +53,10 @@ class ClusterRefinement {
              std::vector<Link>* links);
 
     Solution& m_sol;
-    const SolverParams& m_params;
     ClusterLinkEvaluator& m_clusters;
     LinkEvaluator& m_evaluator;
     Refinement& m_elements;
-    double m_threshold, m_least_radiosity, m_unseen_bound;
+    double m_threshold, m_least_radiosity;
 };
 
 }  // namespace radiosity

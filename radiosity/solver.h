@@ -61,7 +61,8 @@ struct SolverParams {
     /// Memory budget in bytes for elements, links and oracle states (0: none).
     /// Refinement stops before a round whose estimate would exceed it (the
     /// solution stays valid and SolveStats::budget_reached says so), and a
-    /// scene whose top-level links alone would exceed it is refused.
+    /// scene whose top-level links alone would exceed it is refused. With
+    /// clustering the estimate counts element links only.
     std::uint64_t max_memory = 0;
     /// Record per link what the oracle based its answer on (Link::detail), for
     /// the links file. Changes no answer; costs memory only when set.
@@ -189,9 +190,9 @@ struct Solution {
 
 /// Solves `scene`. `tree` (kd-tree over scene.geometry, may be null) is reused
 /// by kd-based oracles. Throws lcts::InputError for bad materials (see
-/// make_patches), when the scene has no patches, and when its top-level links
-/// alone would exceed SolverParams::max_memory (the message gives the
-/// estimate).
+/// make_patches), when the scene has no patches, and (without clustering)
+/// when its top-level links alone would exceed SolverParams::max_memory (the
+/// message gives the estimate).
 Solution solve(const lcts::Scene& scene, const SolverParams& params,
                const lcts::KdTree* tree = nullptr);
 

@@ -30,6 +30,8 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
     j["links_per_element"] =
         st.leaves > 0 ? static_cast<double>(st.links) / static_cast<double>(st.leaves)
                       : 0.0;
+    j["clusters"] = st.clusters;
+    j["cluster_links"] = st.cluster_links;
     j["refinement_rounds"] = st.refinement_rounds;
     j["iterations"] = st.iterations;
     j["final_change"] = st.final_change;
@@ -67,6 +69,7 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
     j["min_area"] = params.min_area;
     j["tolerance"] = params.tolerance;
     j["rays_per_link"] = params.rays;
+    j["clustering"] = params.clustering;
     j["form_factor_points"] = params.ff_points;
     nlohmann::json patches = nlohmann::json::array();
     for (std::uint32_t p = 0; p < sol.patches.size(); ++p) {

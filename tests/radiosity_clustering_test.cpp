@@ -75,8 +75,8 @@ SolverParams clustered(double eps) {
 // Every surface emits E and reflects ρ in a closed box: B = E / (1 − ρ)
 // everywhere. 6 × 10² tiles; clustering links them from one root link.
 // Measured (eps 1e-4; patch radiosity against the exact value): area-weighted
-// mean +0.23 %, RMS 1.6 %, worst patch 5.2 %, escaped −0.47 % of the emitted
-// power, 137 k links (without clustering: +0.29 %, 0.39 %, 1.1 %, −0.58 %,
+// mean +0.25 %, RMS 1.6 %, worst patch 5.3 %, escaped −0.50 % of the emitted
+// power, 138 k links (without clustering: +0.29 %, 0.39 %, 1.1 %, −0.58 %,
 // 324 k links). A cluster pushes one irradiance to all its patches, so the
 // patches spread more than under element links.
 TEST_F(Clustering, FurnaceOfManySmallPolygonsIsUniform) {
@@ -107,7 +107,7 @@ TEST_F(Clustering, FurnaceOfManySmallPolygonsIsUniform) {
 
 // A generated room (8 objects, 125 polygons) at eps 1e-3 with clustering and
 // without: the area-weighted mean of every material's leaves (the light's
-// colour channel) agrees within 2 % (measured: worst 0.73 %, a box).
+// colour channel) agrees within 2 % (measured: worst 0.84 %, a box).
 TEST_F(Clustering, RoomAgreesWithTheUnclusteredSolution) {
     const lcts::Scene scene = room(8, 7);
     SolverParams off;
@@ -119,15 +119,15 @@ TEST_F(Clustering, RoomAgreesWithTheUnclusteredSolution) {
     ASSERT_EQ(ma.size(), mb.size());
     for (const auto& [m, mean] : ma) {
         ASSERT_GT(mean, 0.0) << "material " << m;
-            EXPECT_NEAR(mb.at(m) / mean, 1.0, 0.02)
+        EXPECT_NEAR(mb.at(m) / mean, 1.0, 0.02)
             << "material " << scene.materials[m].name << ": " << mb.at(m) << " against "
             << mean;
     }
 }
 
 // A closed room keeps its light: what is not absorbed has escaped, and
-// little escapes (measured: escaped 1.7 % at eps 1e-3, emitted − absorbed −
-// escaped 1e-5 of the emitted power).
+// little escapes (measured at eps 1e-3: escaped 1.5 %, without clustering
+// 1.4 %; emitted − absorbed − escaped 1e-5 of the emitted power).
 TEST_F(Clustering, ClosedRoomBalancesItsEnergy) {
     const lcts::Scene scene = room(8, 7);
     const Solution sol = solve(scene, clustered(1e-3));
