@@ -14,7 +14,8 @@ namespace radiosity {
 using lcts::Vec3;
 using lcts::Vec3d;
 
-ClusterLinkEvaluator::ClusterLinkEvaluator(const Solution& sol, const SolverParams& params,
+ClusterLinkEvaluator::ClusterLinkEvaluator(const Solution& sol,
+                                           const SolverParams& params,
                                            const lcts::VisibilityOracle& oracle,
                                            double plane_tol)
     : m_sol(sol), m_params(params), m_oracle(oracle), m_plane_tol(plane_tol) {
@@ -56,17 +57,20 @@ bool ClusterLinkEvaluator::exchanges(NodeId receiver, NodeId source) const {
 
 float ClusterLinkEvaluator::transport_bound(NodeId receiver, NodeId source) const {
     const lcts::Aabb a = node_box(m_sol, receiver), b = node_box(m_sol, source);
-    const Vec3d gap = (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec3::Zero()).cast<double>();
+    const Vec3d gap =
+        (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec3::Zero()).cast<double>();
     const double d2 = gap.squaredNorm();
     const double bound = node_area(m_sol, source) / (std::numbers::pi * d2);
     constexpr double kMax = std::numeric_limits<float>::max();
-    return d2 > 0.0 && bound < kMax ? static_cast<float>(bound) : static_cast<float>(kMax);
+    return d2 > 0.0 && bound < kMax ? static_cast<float>(bound)
+                                    : static_cast<float>(kMax);
 }
 
 std::uint32_t ClusterLinkEvaluator::pick_patch(NodeId n, float u) const {
     if (!is_cluster(n)) return n;
     const Cluster& c = m_sol.clusters[node_index(n)];
-    const double lo = m_cumulative_area[c.first], hi = m_cumulative_area[c.first + c.count];
+    const double lo = m_cumulative_area[c.first],
+                 hi = m_cumulative_area[c.first + c.count];
     const double x = lo + static_cast<double>(u) * (hi - lo);
     const auto begin = m_cumulative_area.begin() + c.first + 1;
     const auto end = m_cumulative_area.begin() + c.first + c.count;
@@ -79,7 +83,8 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
     link.source = source;
     link.form_factor_max = transport_bound(receiver, source);
     const std::uint64_t seed =
-        mix_keys(node_key(m_sol, receiver), node_key(m_sol, source)) ^ 0x7c3a1f5e9d2b4c61ull;
+        mix_keys(node_key(m_sol, receiver), node_key(m_sol, source)) ^
+        0x7c3a1f5e9d2b4c61ull;
     const int n = std::max(1, m_params.rays);
     double kernel_sum = 0.0, weight = 0.0, open = 0.0;
     lcts::OracleCounters& counters = m_counters.local();
@@ -115,7 +120,6 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
     }
     const double area = node_area(m_sol, source);
     link.form_factor = static_cast<float>(area * kernel_sum / n);
-    link.form_factor_min = 0.0f;
     link.visibility = weight > 0.0 ? static_cast<float>(open / weight) : 0.0f;
     return link;
 }

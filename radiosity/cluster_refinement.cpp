@@ -18,8 +18,7 @@ ClusterRefinement::ClusterRefinement(Solution& sol, const SolverParams& params,
       m_threshold(params.eps * power),
       m_least_radiosity(sol.total_area > 0.0 ? power / sol.total_area : 0.0) {}
 
-void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link,
-                               Output& out) {
+void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link, Output& out) {
     // A self link: the pairs of children, each way, and their own self links.
     // A patch (planar, convex) and a planar cluster exchange nothing with
     // themselves.
@@ -36,7 +35,8 @@ void ClusterRefinement::refine(NodeId receiver, NodeId source, Link* link,
     if (!is_cluster(receiver) && !is_cluster(source)) {
         if (!m_evaluator.faces(m_sol.patches[receiver], m_sol.patches[source])) return;
         EvaluatedLink l = m_evaluator.evaluate(receiver, source, nullptr);
-        if (l.link.form_factor > 0.0f) out.patch_links.emplace_back(receiver, std::move(l));
+        if (l.link.form_factor > 0.0f)
+            out.patch_links.emplace_back(receiver, std::move(l));
         return;
     }
     if (link == nullptr && !m_clusters.exchanges(receiver, source)) return;

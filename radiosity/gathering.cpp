@@ -55,7 +55,8 @@ double gather_and_push_pull(Solution& sol, double floor) {
         for (const Link& l : sol.links[r])
             g += static_cast<double>(l.transport()) *
                  el[l.source].radiosity.cast<double>();
-        if (r < sol.links_from_clusters.size()) gather_from_nodes(sol.links_from_clusters[r], g);
+        if (r < sol.links_from_clusters.size())
+            gather_from_nodes(sol.links_from_clusters[r], g);
         el[r].gathered = g.cast<float>();
     });
     std::vector<Cluster>& clusters = sol.clusters;

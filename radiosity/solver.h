@@ -119,24 +119,28 @@ struct Link {
 /// Solution::clusters) or an input patch (its root element id).
 using NodeId = std::uint32_t;
 inline constexpr NodeId kClusterNode = 0x80000000u;
-inline bool is_cluster(NodeId n) { return (n & kClusterNode) != 0; }
-inline std::uint32_t node_index(NodeId n) { return n & ~kClusterNode; }
+inline bool is_cluster(NodeId n) {
+    return (n & kClusterNode) != 0;
+}
+inline std::uint32_t node_index(NodeId n) {
+    return n & ~kClusterNode;
+}
 
 /// A cluster: the patches of Solution::cluster_patches[first, first + count),
 /// split into two children (clusters or patches). Parents come before their
 /// children in Solution::clusters; cluster 0 is the root.
 struct Cluster {
-    lcts::Aabb box;             ///< bounds of its patches' vertices
-    double area = 0.0;          ///< Σ of its patches' areas
+    lcts::Aabb box;     ///< bounds of its patches' vertices
+    double area = 0.0;  ///< Σ of its patches' areas
     std::array<NodeId, 2> children{};
-    std::int32_t parent = -1;   ///< cluster index, -1 for the root
+    std::int32_t parent = -1;  ///< cluster index, -1 for the root
     std::uint32_t first = 0, count = 0;
     /// All its patches lie in one plane (within the plane tolerance) and face
     /// one way, `normal`; such a cluster exchanges nothing with what lies on or
     /// behind that plane.
     bool planar = false;
     lcts::Vec3 normal = lcts::Vec3::UnitZ();
-    float offset = 0.0f;  ///< normal · x of the plane
+    float offset = 0.0f;    ///< normal · x of the plane
     std::uint64_t key = 0;  ///< seeds the samples of its links
 
     lcts::Vec3 radiosity = lcts::Vec3::Zero();  ///< area average of its patches' B

@@ -160,9 +160,9 @@ TEST_F(Clustering, OraclesAndThreadCountsGiveTheSameSolution) {
     const Solution two = solve(scene, p, &tree);
     same(two, "two threads");
     EXPECT_EQ(two.stats.visibility.rays, reference.stats.visibility.rays);
-    for (lcts::VisibilityMethod m : {lcts::VisibilityMethod::Rope,
-                                     lcts::VisibilityMethod::Shaft,
-                                     lcts::VisibilityMethod::Hlcts}) {
+    for (lcts::VisibilityMethod m :
+         {lcts::VisibilityMethod::Rope, lcts::VisibilityMethod::Shaft,
+          lcts::VisibilityMethod::Hlcts}) {
         p.visibility = m;
         same(solve(scene, p, &tree), std::string(lcts::method_name(m)).c_str());
     }
