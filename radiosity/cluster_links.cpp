@@ -86,7 +86,7 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         mix_keys(node_key(m_sol, receiver), node_key(m_sol, source)) ^
         0x7c3a1f5e9d2b4c61ull;
     const int n = std::max(1, m_params.rays);
-    double kernel_sum = 0.0, weight = 0.0, open = 0.0;
+    double kernel_sum = 0.0, open = 0.0;  // Σ kernel, Σ kernel · unblocked
     lcts::OracleCounters& counters = m_counters.local();
     double& seconds = m_vis_seconds.local();
     for (int k = 0; k < n; ++k) {
@@ -115,12 +115,11 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         const lcts::Stopwatch clock;
         const lcts::VisibilityAnswer a = m_oracle.query(q, counters);
         seconds += clock.seconds();
-        weight += kernel;
         open += kernel * static_cast<double>(a.visibility);
     }
     const double area = node_area(m_sol, source);
     link.form_factor = static_cast<float>(area * kernel_sum / n);
-    link.visibility = weight > 0.0 ? static_cast<float>(open / weight) : 0.0f;
+    link.visibility = kernel_sum > 0.0 ? static_cast<float>(open / kernel_sum) : 0.0f;
     return link;
 }
 

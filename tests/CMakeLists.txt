@@ -12,7 +12,7 @@ include(GoogleTest)
 set(LCTS_TEST_TIMEOUTS
   cli_input_test=60 cli_test=60 embree_test=30 geometry_test=30 kdtree_test=30
   lcts_exactness_test=60 lit_spd_test=30 oracle_exactness_test=60
-  radiosity_clustering_test=60 radiosity_form_factor_test=30 radiosity_leaf_mesh_test=30 radiosity_links_test=30
+  radiosity_clustering_test=30 radiosity_form_factor_test=30 radiosity_leaf_mesh_test=30 radiosity_links_test=30
   radiosity_picture_test=30 radiosity_reference_test=600 radiosity_solver_test=60
   radiosity_two_sided_test=60 radiosity_vtp_writer_test=30 scene_repair_test=30
   render_test=30 room_scene_test=30 scene_fuzz_test=30 scene_load_test=30
