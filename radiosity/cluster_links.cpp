@@ -96,8 +96,8 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         const Element& er = m_sol.elements[pr];
         const Element& es = m_sol.elements[ps];
         lcts::VisibilityQuery q;
-        q.receiver = {er.corners(), m_sol.patches[pr].prim};
-        q.source = {es.corners(), m_sol.patches[ps].prim};
+        q.receiver = {er.corners(), m_sol.patches[pr].prim, m_sol.patches[pr].twin};
+        q.source = {es.corners(), m_sol.patches[ps].prim, m_sol.patches[ps].twin};
         q.samples = 1;
         q.seed = lcts::splitmix64(state);
         q.want_state = false;

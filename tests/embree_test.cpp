@@ -387,7 +387,7 @@ void check_soup(int kinds, int count, std::uint64_t seed, int n_rays) {
     std::vector<IgnorePrims> ignore(rays.size());
     for (std::size_t i = 0; i < rays.size(); ++i)
         if (i % 2 == 0)
-            ignore[i].ids = {ours[i].prim, static_cast<std::uint32_t>(rng() % g.size())};
+            ignore[i] = {ours[i].prim, static_cast<std::uint32_t>(rng() % g.size())};
 
     std::vector<Hit> ours_ignoring(rays.size());
     for (std::size_t i = 0; i < rays.size(); ++i)

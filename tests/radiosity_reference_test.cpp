@@ -365,8 +365,7 @@ std::vector<double> hemisphere_hit_fraction(const lcts::Scene& scene,
     tbb::parallel_for(std::size_t(0), mesh.size(), [&](std::size_t k) {
         const RefElement& e = mesh[k];
         const Vec3d t1 = (e.v[1] - e.v[0]).normalized(), t2 = e.normal.cross(t1);
-        lcts::IgnorePrims own;
-        own.ids = {patches[e.patch].prim, lcts::kNoPrimitive};
+        const lcts::IgnorePrims own(patches[e.patch].prim, lcts::kNoPrimitive);
         std::uint64_t state = kSeed ^ (0xc105'0000'0000ull + k);
         int front = 0;
         for (int m = 0; m < rays; ++m) {
