@@ -63,12 +63,8 @@ void add_supporting_plane(const Vec3d& a, const Vec3d& b, const Vec3d& c,
 
 }  // namespace
 
-Shaft::Shaft(const Aabb& box, std::vector<Plane> planes, double margin)
-    : m_box(box), m_planes(std::move(planes)), m_margin(margin) {
-    const float m = static_cast<float>(margin);
-    m_box.lo.array() -= m;
-    m_box.hi.array() += m;
-    for (Plane& p : m_planes) p.d += margin;
+Shaft::Shaft(const Aabb& box, std::span<const Plane> planes, double margin) {
+    assign(box, planes, margin);
 }
 
 void Shaft::assign(const Aabb& box, std::span<const Plane> planes, double margin) {
@@ -78,7 +74,11 @@ void Shaft::assign(const Aabb& box, std::span<const Plane> planes, double margin
     const float m = static_cast<float>(margin);
     m_box.lo.array() -= m;
     m_box.hi.array() += m;
-    for (Plane& p : m_planes) p.d += margin;
+    m_abs_normals.clear();
+    for (Plane& p : m_planes) {
+        p.d += margin;
+        m_abs_normals.push_back(p.n.cwiseAbs());
+    }
 }
 
 ShaftSide Shaft::classify(const Aabb& box) const {
@@ -87,16 +87,16 @@ ShaftSide Shaft::classify(const Aabb& box) const {
         return ShaftSide::Outside;
     bool inside = (box.lo.array() >= m_box.lo.array()).all() &&
                   (box.hi.array() <= m_box.hi.array()).all();
+    // The box as centre and half extents (exact in double for a float box):
+    // over the box, a plane's distance ranges over distance(centre) ± |n|·half.
+    // The near corner decides "outside", the far one "inside".
     const Vec3d lo = box.lo.cast<double>(), hi = box.hi.cast<double>();
-    for (const Plane& p : m_planes) {
-        // Near corner (smallest n·x) decides "outside", far corner "inside".
-        Vec3d near, far;
-        for (int k = 0; k < 3; ++k) {
-            near[k] = p.n[k] >= 0.0 ? lo[k] : hi[k];
-            far[k] = p.n[k] >= 0.0 ? hi[k] : lo[k];
-        }
-        if (p.distance(near) > 0.0) return ShaftSide::Outside;
-        if (p.distance(far) > 0.0) inside = false;
+    const Vec3d centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    for (std::size_t i = 0; i < m_planes.size(); ++i) {
+        const double at_centre = m_planes[i].distance(centre);
+        const double reach = m_abs_normals[i].dot(half);
+        if (at_centre - reach > 0.0) return ShaftSide::Outside;
+        if (at_centre + reach > 0.0) inside = false;
     }
     return inside ? ShaftSide::Inside : ShaftSide::Overlap;
 }

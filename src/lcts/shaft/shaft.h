@@ -28,7 +28,7 @@ enum class ShaftSide { Outside, Overlap, Inside };
 class Shaft {
   public:
     Shaft() = default;
-    Shaft(const Aabb& box, std::vector<Plane> planes, double margin);
+    Shaft(const Aabb& box, std::span<const Plane> planes, double margin);
     /// Makes this the shaft Shaft(box, planes, margin), reusing its storage.
     void assign(const Aabb& box, std::span<const Plane> planes, double margin);
 
@@ -45,6 +45,7 @@ class Shaft {
   private:
     Aabb m_box;                   // extent box, enlarged by the margin
     std::vector<Plane> m_planes;  // with d already enlarged by the margin
+    std::vector<Vec3d> m_abs_normals;  // |n| per plane, for classify
     double m_margin = 0.0;
 };
 
