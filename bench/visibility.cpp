@@ -1,6 +1,7 @@
 // Link-visibility benchmark: the solver's whole set of link queries answered by
 // each oracle (kd, rope, embree, shaft, hlcts) on the same scenes with the same
-// links and samples, at 16, 64 and 256 samples per link, one thread.
+// links and samples, at 16, 64 and 256 samples per link on one thread and at 64
+// on two.
 //
 //   build/bin/bench_visibility [--radiosity build/bin/radiosity] [--out docs/results]
 //                              [--work out/bench-visibility] [--quick]
@@ -138,10 +139,12 @@ int main(int argc, char** argv) {
         {"room-small", "room --boxes 10 --seed 1", "", 1e-4},
         {"room-medium", "room --boxes 30 --seed 2", "", 2e-4},
         {"room-large", "room --boxes 60 --seed 3", "", 4e-4},
+        {"lit-tetra", "spd tetra --size 5", "", 1e-3},
+        {"lit-mount", "spd mount --size 4", "", 1e-4},
     };
     if (quick) scenes.resize(2);
     const std::vector<std::string> oracles = {"kd", "rope", "embree", "shaft", "hlcts"};
-    const std::vector<std::pair<int, int>> configs = {{16, 1}, {64, 1}, {256, 1}};
+    const std::vector<std::pair<int, int>> configs = {{16, 1}, {64, 1}, {256, 1}, {64, 2}};
 
     for (SceneSpec& s : scenes) {
         if (s.generate.empty()) continue;
