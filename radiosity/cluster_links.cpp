@@ -87,8 +87,7 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         0x7c3a1f5e9d2b4c61ull;
     const int n = std::max(1, m_params.rays);
     double kernel_sum = 0.0, open = 0.0;  // Σ kernel, Σ kernel · unblocked
-    lcts::OracleCounters& counters = m_counters.local();
-    double& seconds = m_vis_seconds.local();
+    lcts::OracleCounters& counters = m_tally.counters_here();
     for (int k = 0; k < n; ++k) {
         std::uint64_t state = mix_keys(seed, static_cast<std::uint64_t>(k));
         const std::uint32_t pr = pick_patch(receiver, lcts::uniform_float(state));
@@ -114,25 +113,13 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         kernel_sum += kernel;
         const lcts::Stopwatch clock;
         const lcts::VisibilityAnswer a = m_oracle.query(q, counters);
-        seconds += clock.seconds();
+        m_tally.add_seconds(clock.seconds());
         open += kernel * static_cast<double>(a.visibility);
     }
     const double area = node_area(m_sol, source);
     link.form_factor = static_cast<float>(area * kernel_sum / n);
     link.visibility = kernel_sum > 0.0 ? static_cast<float>(open / kernel_sum) : 0.0f;
     return link;
-}
-
-lcts::OracleCounters ClusterLinkEvaluator::counters() const {
-    lcts::OracleCounters sum;
-    m_counters.combine_each([&](const lcts::OracleCounters& c) { sum += c; });
-    return sum;
-}
-
-double ClusterLinkEvaluator::visibility_seconds() const {
-    double sum = 0.0;
-    m_vis_seconds.combine_each([&](double s) { sum += s; });
-    return sum;
 }
 
 }  // namespace radiosity

@@ -10,11 +10,10 @@
 // the mean over point pairs drawn uniform by area on the two ends' patches;
 // V is the share of that transport no primitive blocks.
 
-#include <tbb/combinable.h>
-
 #include <cstdint>
 
 #include "lcts/visibility/oracle.h"
+#include "radiosity/oracle_tally.h"
 #include "radiosity/solver.h"
 
 namespace radiosity {
@@ -47,9 +46,9 @@ class ClusterLinkEvaluator {
 
     /// The oracle's work so far, summed over threads (call between parallel
     /// phases).
-    lcts::OracleCounters counters() const;
+    lcts::OracleCounters counters() const { return m_tally.counters(); }
     /// Seconds spent in the oracle so far, summed over threads.
-    double visibility_seconds() const;
+    double visibility_seconds() const { return m_tally.seconds(); }
 
   private:
     // A patch of node `n`, drawn by area from `u` in [0, 1).
@@ -60,8 +59,7 @@ class ClusterLinkEvaluator {
     const lcts::VisibilityOracle& m_oracle;
     double m_plane_tol;
     std::vector<double> m_cumulative_area;  // over sol.cluster_patches, from 0
-    mutable tbb::combinable<lcts::OracleCounters> m_counters;
-    mutable tbb::combinable<double> m_vis_seconds;
+    OracleTally m_tally;
 };
 
 }  // namespace radiosity

@@ -68,8 +68,8 @@ EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
     const bool refinable = std::max(er.area, es.area) > m_min_area;
     q.want_state = refinable || m_params.keep_link_details;
     const lcts::Stopwatch clock;
-    lcts::VisibilityAnswer a = m_oracle.query(q, m_counters.local());
-    m_vis_seconds.local() += clock.seconds();
+    lcts::VisibilityAnswer a = m_oracle.query(q, m_tally.counters_here());
+    m_tally.add_seconds(clock.seconds());
     link.visibility = a.visibility;
     if (m_params.keep_link_details) {
         std::optional<lcts::OracleDetail> d = m_oracle.describe(a.state.get());
@@ -80,18 +80,6 @@ EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
     // state.
     if (refinable && link.visibility > 0.0f) out.state = std::move(a.state);
     return out;
-}
-
-lcts::OracleCounters LinkEvaluator::counters() const {
-    lcts::OracleCounters sum;
-    m_counters.combine_each([&](const lcts::OracleCounters& c) { sum += c; });
-    return sum;
-}
-
-double LinkEvaluator::visibility_seconds() const {
-    double sum = 0.0;
-    m_vis_seconds.combine_each([&](double s) { sum += s; });
-    return sum;
 }
 
 }  // namespace radiosity

@@ -2,11 +2,10 @@
 // Evaluating one link receiver ← source: its unoccluded form factor (contour
 // formula at stratified receiver points) times the visibility oracle's answer.
 
-#include <tbb/combinable.h>
-
 #include <cstdint>
 
 #include "lcts/visibility/oracle.h"
+#include "radiosity/oracle_tally.h"
 #include "radiosity/solver.h"
 
 namespace radiosity {
@@ -42,17 +41,16 @@ class LinkEvaluator {
 
     /// The oracle's work so far, summed over threads (call between parallel
     /// phases).
-    lcts::OracleCounters counters() const;
+    lcts::OracleCounters counters() const { return m_tally.counters(); }
     /// Seconds spent in the oracle so far, summed over threads.
-    double visibility_seconds() const;
+    double visibility_seconds() const { return m_tally.seconds(); }
 
   private:
     const Solution& m_sol;
     const SolverParams& m_params;
     const lcts::VisibilityOracle& m_oracle;
     double m_min_area, m_plane_tol;
-    mutable tbb::combinable<lcts::OracleCounters> m_counters;
-    mutable tbb::combinable<double> m_vis_seconds;
+    OracleTally m_tally;
 };
 
 }  // namespace radiosity

@@ -127,55 +127,37 @@ SceneBuilder panel_scene(bool two_sided_panel, float gap) {
 
 // The two sides of a two-sided panel are one primitive: neither shadows the
 // other's links (their segments start on the shared plane). It matches two
-// one-sided panels 1 mm apart, side by side, for every oracle.
-TEST(TwoSided, TwoSidedPanelMatchesAnOffsetPair) {
-    const SceneBuilder one = panel_scene(true, 0.0f), pair = panel_scene(false, 1e-3f);
+// one-sided panels 1 mm apart, side by side, and two one-sided panels back to
+// back at the same place (the two faces of a thin panel, which the loaders
+// keep), whose links ignore their ends' twins (before, about 18 % of the
+// emitted power was lost there), for every oracle.
+TEST(TwoSided, TwoSidedPanelMatchesAnOffsetAndABackToBackPair) {
+    const SceneBuilder one = panel_scene(true, 0.0f);
     const lcts::KdTree tree_one(one.scene.geometry, lcts::KdBuildParams::standard());
-    const lcts::KdTree tree_pair(pair.scene.geometry, lcts::KdBuildParams::standard());
-    for (const auto& [method, name] : lcts::kVisibilityMethodNames) {
-        SCOPED_TRACE(std::string(name));
-        SolverParams p = quick_params();
-        p.visibility = method;
-        const Solution s1 = solve(one.scene, p, &tree_one);
-        const Solution s2 = solve(pair.scene, p, &tree_pair);
-        ASSERT_EQ(s1.patches.size(), 8u);
-        ASSERT_EQ(s2.patches.size(), 8u);
-        EXPECT_EQ(s1.patches[6].prim, s1.patches[7].prim);
-        for (std::uint32_t side = 6; side < 8; ++side) {
-            const Vec3 b1 = s1.elements[side].radiosity, b2 = s2.elements[side].radiosity;
-            EXPECT_GT(b1.x(), 0.0f) << side;
-            EXPECT_NEAR(b1.x(), b2.x(), 0.02f * b2.x()) << "side " << side;
+    for (const float gap : {1e-3f, 0.0f}) {
+        const SceneBuilder pair = panel_scene(false, gap);
+        const lcts::KdTree tree_pair(pair.scene.geometry, lcts::KdBuildParams::standard());
+        for (const auto& [method, name] : lcts::kVisibilityMethodNames) {
+            SCOPED_TRACE(std::string(name) + ", gap " + std::to_string(gap));
+            SolverParams p = quick_params();
+            p.visibility = method;
+            const Solution s1 = solve(one.scene, p, &tree_one);
+            const Solution s2 = solve(pair.scene, p, &tree_pair);
+            ASSERT_EQ(s1.patches.size(), 8u);
+            ASSERT_EQ(s2.patches.size(), 8u);
+            EXPECT_EQ(s1.patches[6].prim, s1.patches[7].prim);
+            EXPECT_EQ(s2.patches[6].twin, gap > 0.0f ? lcts::kNoPrimitive : s2.patches[7].prim);
+            EXPECT_EQ(s2.patches[7].twin, gap > 0.0f ? lcts::kNoPrimitive : s2.patches[6].prim);
+            for (std::uint32_t side = 6; side < 8; ++side) {
+                const Vec3 b1 = s1.elements[side].radiosity, b2 = s2.elements[side].radiosity;
+                EXPECT_GT(b1.x(), 0.0f) << side;
+                EXPECT_NEAR(b1.x(), b2.x(), 0.02f * b2.x()) << "side " << side;
+            }
+            // The lit side is much brighter than the other.
+            EXPECT_GT(s1.elements[6].radiosity.x(), 2.0f * s1.elements[7].radiosity.x());
+            EXPECT_LT(std::abs(s1.stats.escaped), 0.02 * s1.stats.emitted);
+            EXPECT_LT(std::abs(s2.stats.escaped), 0.02 * s2.stats.emitted);
         }
-        // The lit side is much brighter than the other.
-        EXPECT_GT(s1.elements[6].radiosity.x(), 2.0f * s1.elements[7].radiosity.x());
-        EXPECT_LT(std::abs(s1.stats.escaped), 0.02 * s1.stats.emitted);
-        EXPECT_LT(std::abs(s2.stats.escaped), 0.02 * s2.stats.emitted);
-    }
-}
-
-// Two one-sided primitives back to back at the same place (the two faces of a
-// thin panel, which the loaders keep) do not block each other's segments,
-// which start on the shared plane: each link ignores its ends' twins. Before,
-// about 18 % of the emitted power was lost here. It matches the two-sided
-// panel, for every oracle.
-TEST(TwoSided, BackToBackPairDoesNotShadowItself) {
-    const SceneBuilder one = panel_scene(true, 0.0f), pair = panel_scene(false, 0.0f);
-    const lcts::KdTree tree_one(one.scene.geometry, lcts::KdBuildParams::standard());
-    const lcts::KdTree tree_pair(pair.scene.geometry, lcts::KdBuildParams::standard());
-    for (const auto& [method, name] : lcts::kVisibilityMethodNames) {
-        SCOPED_TRACE(std::string(name));
-        SolverParams p = quick_params();
-        p.visibility = method;
-        const Solution s1 = solve(one.scene, p, &tree_one);
-        const Solution s2 = solve(pair.scene, p, &tree_pair);
-        ASSERT_EQ(s2.patches.size(), 8u);
-        EXPECT_EQ(s2.patches[6].twin, s2.patches[7].prim);
-        EXPECT_EQ(s2.patches[7].twin, s2.patches[6].prim);
-        for (std::uint32_t side = 6; side < 8; ++side)
-            EXPECT_NEAR(s2.elements[side].radiosity.x(), s1.elements[side].radiosity.x(),
-                        0.02f * s1.elements[side].radiosity.x())
-                << "side " << side;
-        EXPECT_LT(std::abs(s2.stats.escaped), 0.02 * s2.stats.emitted);
     }
 }
 
