@@ -62,7 +62,7 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
                     " of top-level links, more than the memory budget of " +
                     lcts::readable_bytes(params.max_memory) +
                     " (--max-memory): linking every pair of patches grows as the "
-                    "square of their number; use a coarser scene");
+                    "square of their number; use --clustering on or a coarser scene");
     }
     clock.restart();
     if (clustering)
