@@ -159,8 +159,8 @@ void add_solve_command(CLI::App& app) {
     SolverParams& p = opt->params;
     add_enum_option(sub, "--visibility", p.visibility, lcts::kVisibilityMethodNames,
                     "Visibility oracle; all answer alike. kd (the default) is the "
-                    "fastest at the default --rays 16; shaft is faster from 64 rays on "
-                    "in most scenes (docs/results/visibility.md)");
+                    "fastest at the default --rays 16 in most scenes; shaft from 64 rays on "
+                    "(docs/results/visibility.md)");
     sub->add_option("--eps", p.eps, "BF refinement threshold (relative to emitted power)")
         ->check(finite_number(false))
         ->capture_default_str();
