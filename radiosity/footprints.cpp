@@ -4,30 +4,11 @@
 #include <cmath>
 #include <utility>
 
-namespace radiosity {
-namespace {
+#include "lcts/geometry/polygon.h"
 
+namespace radiosity {
 using lcts::Vec3;
 using lcts::Vec3d;
-
-// The vertex loop of a triangle or polygon primitive; empty for others.
-std::vector<Vec3> loop_of(const lcts::Geometry& g, std::uint32_t prim) {
-    switch (g.type(prim)) {
-        case lcts::PrimType::Triangle: {
-            const lcts::Triangle& t = g.triangle(prim);
-            return {t.v0, t.v0 + t.e1, t.v0 + t.e2};
-        }
-        case lcts::PrimType::Sphere:
-        case lcts::PrimType::Cone:
-            return {};
-        default: {
-            const std::span<const Vec3> v = g.polygon_vertices(prim);
-            return {v.begin(), v.end()};
-        }
-    }
-}
-
-}  // namespace
 
 FootprintFinder::FootprintFinder(const lcts::Geometry& g, double tolerance)
     : m_geometry(g), m_tolerance(tolerance), m_box(g.bounds()), m_stamp(g.size(), 0) {
@@ -79,7 +60,7 @@ void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
                     if (plane.normal.dot(low - plane.origin) > tolerance ||
                         plane.normal.dot(high - plane.origin) <= tolerance)
                         continue;
-                    const std::vector<Vec3> v = loop_of(g, q);
+                    const std::vector<Vec3> v = lcts::vertex_loop(g, q);
                     if (v.size() < 3) continue;
                     bool behind = false, in_front = false;
                     for (const Vec3& p : v) {
@@ -107,7 +88,7 @@ void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
 }
 
 std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
-    const std::vector<Vec3> base = loop_of(m_geometry, prim);
+    const std::vector<Vec3> base = lcts::vertex_loop(m_geometry, prim);
     if (base.size() < 3) return {};
     std::vector<std::pair<std::uint32_t, std::vector<Vec3>>> loops;
     const Plane plane{lcts::newell_normal(base).normalized(), base[0].cast<double>(), prim};

@@ -128,14 +128,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
         proto.two_sided = m.two_sided;
         // Convex pieces of the primitive.
         std::vector<std::vector<Vec3>> pieces;
-        std::vector<Vec3> loop;
-        if (type == lcts::PrimType::Triangle) {
-            const lcts::Triangle& t = g.triangle(prim);
-            loop = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
-        } else {
-            const std::span<const Vec3> v = g.polygon_vertices(prim);
-            loop.assign(v.begin(), v.end());
-        }
+        const std::vector<Vec3> loop = lcts::vertex_loop(g, prim);
         const Vec3d normal = lcts::newell_normal(loop).normalized();
         const auto [axis_u, axis_v] = plane_axes(normal);
         if (loop.size() == 3 || lcts::is_convex_polygon(loop, normal, 1e-9)) {

@@ -76,6 +76,22 @@ bool is_convex_polygon(std::span<const Vec3> verts, const Vec3d& normal,
     return true;
 }
 
+std::vector<Vec3> vertex_loop(const Geometry& geometry, std::uint32_t prim) {
+    switch (geometry.type(prim)) {
+        case PrimType::Triangle: {
+            const Triangle& t = geometry.triangle(prim);
+            return {t.v0, t.v0 + t.e1, t.v0 + t.e2};
+        }
+        case PrimType::Sphere:
+        case PrimType::Cone:
+            return {};
+        default: {
+            const std::span<const Vec3> v = geometry.polygon_vertices(prim);
+            return {v.begin(), v.end()};
+        }
+    }
+}
+
 bool is_convex_primitive(const Geometry& geometry, std::uint32_t prim) {
     switch (geometry.type(prim)) {
         case PrimType::Sphere:

@@ -45,6 +45,10 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     std::vector<std::vector<Vec3d>> pieces, std::span<const std::vector<Vec3d>> cuts,
     const Vec3d& normal, double tolerance);
 
+/// The vertex loop of a triangle, polygon or patch primitive (a triangle's
+/// corners as v0, v0 + e1, v0 + e2); empty for spheres and cones.
+std::vector<Vec3> vertex_loop(const Geometry& geometry, std::uint32_t prim);
+
 /// True for convex primitives (spheres, triangles, convex polygons and
 /// patches): termination-object candidates (§4.3.2 condition 2).
 bool is_convex_primitive(const Geometry& geometry, std::uint32_t prim);

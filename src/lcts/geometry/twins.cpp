@@ -1,18 +1,11 @@
 #include "lcts/geometry/twins.h"
 
+#include "lcts/geometry/polygon.h"
+
 #include <algorithm>
 
 namespace lcts {
 namespace {
-
-std::vector<Vec3> vertices_of(const Geometry& g, std::uint32_t prim) {
-    if (g.type(prim) == PrimType::Triangle) {
-        const Triangle& t = g.triangle(prim);
-        return {t.v0, t.v0 + t.e1, t.v0 + t.e2};
-    }
-    const std::span<const Vec3> v = g.polygon_vertices(prim);
-    return {v.begin(), v.end()};
-}
 
 // The plane's normal (not a patch's shading normals).
 Vec3 plane_normal(const Geometry& g, std::uint32_t prim) {
@@ -21,11 +14,6 @@ Vec3 plane_normal(const Geometry& g, std::uint32_t prim) {
         return t.e1.cross(t.e2).normalized();
     }
     return g.polygon(prim).normal;
-}
-
-bool planar(const Geometry& g, std::uint32_t prim) {
-    const PrimType t = g.type(prim);
-    return t != PrimType::Sphere && t != PrimType::Cone;
 }
 
 // Every vertex of `a` lies within `tolerance` of a vertex of `b` (and the
@@ -47,7 +35,7 @@ std::vector<std::uint32_t> back_to_back_twins(const Geometry& g, float tolerance
     // starts within the tolerance.
     std::vector<std::uint32_t> order;
     for (std::uint32_t p = 0; p < g.size(); ++p)
-        if (planar(g, p)) order.push_back(p);
+        if (g.type(p) != PrimType::Sphere && g.type(p) != PrimType::Cone) order.push_back(p);
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
         const float xa = g.bounds(a).lo.x(), xb = g.bounds(b).lo.x();
         return xa != xb ? xa < xb : a < b;
@@ -55,7 +43,7 @@ std::vector<std::uint32_t> back_to_back_twins(const Geometry& g, float tolerance
     for (std::size_t i = 0; i < order.size(); ++i) {
         const std::uint32_t a = order[i];
         const Aabb box_a = g.bounds(a);
-        const std::vector<Vec3> va = vertices_of(g, a);
+        const std::vector<Vec3> va = vertex_loop(g, a);
         const Vec3 na = plane_normal(g, a);
         for (std::size_t j = i + 1; j < order.size(); ++j) {
             const std::uint32_t b = order[j];
@@ -65,7 +53,7 @@ std::vector<std::uint32_t> back_to_back_twins(const Geometry& g, float tolerance
                 ((box_a.hi - box_b.hi).cwiseAbs().array() > tolerance).any())
                 continue;
             if (na.dot(plane_normal(g, b)) >= -0.999f ||
-                !same_place(va, vertices_of(g, b), tolerance))
+                !same_place(va, vertex_loop(g, b), tolerance))
                 continue;
             if (twin[a] == kNoPrimitive || b < twin[a]) twin[a] = b;
             if (twin[b] == kNoPrimitive || a < twin[b]) twin[b] = a;
