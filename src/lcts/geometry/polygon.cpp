@@ -232,12 +232,35 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> p
 std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     std::vector<std::vector<Vec3d>> pieces, std::span<const std::vector<Vec3d>> cuts,
     const Vec3d& normal, double tolerance) {
+    // A piece whose box misses a cut's box keeps its shape (the overlap test of
+    // subtract_convex_polygon would find nothing to remove), so only pieces
+    // near a cut are cut: the work grows with the cuts' neighbours, not with
+    // every piece for every cut.
+    const auto box_of = [](std::span<const Vec3d> loop) {
+        Eigen::AlignedBox3d b;
+        for (const Vec3d& v : loop) b.extend(v);
+        return b;
+    };
+    std::vector<Eigen::AlignedBox3d> boxes;
+    for (const std::vector<Vec3d>& p : pieces) boxes.push_back(box_of(p));
     for (const std::vector<Vec3d>& cut : cuts) {
+        const Eigen::AlignedBox3d cut_box = box_of(cut);
         std::vector<std::vector<Vec3d>> rest;
-        for (const std::vector<Vec3d>& p : pieces)
-            for (std::vector<Vec3d>& r : subtract_convex_polygon(p, cut, normal, tolerance))
+        std::vector<Eigen::AlignedBox3d> rest_boxes;
+        for (std::size_t k = 0; k < pieces.size(); ++k) {
+            if (!boxes[k].intersects(cut_box)) {
+                rest.push_back(std::move(pieces[k]));
+                rest_boxes.push_back(boxes[k]);
+                continue;
+            }
+            for (std::vector<Vec3d>& r :
+                 subtract_convex_polygon(pieces[k], cut, normal, tolerance)) {
+                rest_boxes.push_back(box_of(r));
                 rest.push_back(std::move(r));
+            }
+        }
         pieces = std::move(rest);
+        boxes = std::move(rest_boxes);
     }
     return pieces;
 }
