@@ -12,6 +12,7 @@
 #include "lcts/traverse/traverse.h"
 #include "radiosity/exposure.h"
 #include "radiosity/exr_image.h"
+#include "radiosity/patch_locator.h"
 
 namespace radiosity {
 namespace {
@@ -69,9 +70,30 @@ lcts::Image render_radiosity(const lcts::Scene& scene, const Solution& sol,
         cam.angle = 40.0f;
     }
     const int res = resolution > 0 ? resolution : cam.resolution;
-    std::vector<std::vector<std::uint32_t>> prim_patches(scene.geometry.size());
-    for (std::uint32_t p = 0; p < sol.patches.size(); ++p)
-        prim_patches[sol.patches[p].prim].push_back(p);
+    const PatchLocator locator(sol.patches, scene.geometry.size());
+
+    // The patch of `candidates` the point x lies deepest inside, of those
+    // facing the ray when there are any (the two sides of a two-sided
+    // surface); `inside` receives how deep.
+    auto deepest = [&](std::span<const std::uint32_t> candidates, const Vec3& x,
+                       const Vec3& dir, float& inside) {
+        std::uint32_t best = candidates[0];
+        float best_in = -lcts::kInfinity;
+        bool best_faces = false;
+        for (std::uint32_t p : candidates) {
+            const InputPatch& ip = sol.patches[p];
+            const float in = inside_measure(std::span<const Vec3>(ip.v.data(), ip.count),
+                                            ip.normal, x);
+            const bool faces = ip.normal.dot(dir) < 0.0f;
+            if ((faces && !best_faces) || (faces == best_faces && in > best_in)) {
+                best_in = in;
+                best = p;
+                best_faces = faces;
+            }
+        }
+        inside = best_in;
+        return best;
+    };
 
     // Radiosity seen through sub-pixel (sx, sy) of a 2res × 2res grid.
     auto shade = [&](int sx, int sy) -> Vec3 {
@@ -80,24 +102,15 @@ lcts::Image render_radiosity(const lcts::Scene& scene, const Solution& sol,
         const lcts::Hit hit = lcts::closest_hit(tree, ray, tc);
         if (!hit.valid()) return scene.background;
         const Vec3 x = ray.at(hit.t);
-        const auto& candidates = prim_patches[hit.prim];
-        if (candidates.empty()) return Vec3::Constant(0.02f);
-        // The patch the point lies deepest inside, of those facing the camera
-        // when there are any (the two sides of a two-sided surface).
-        std::uint32_t best = candidates[0];
-        float best_in = -lcts::kInfinity;
-        bool best_faces = false;
-        for (std::uint32_t p : candidates) {
-            const InputPatch& ip = sol.patches[p];
-            const float in = inside_measure(std::span<const Vec3>(ip.v.data(), ip.count),
-                                            ip.normal, x);
-            const bool faces = ip.normal.dot(ray.dir) < 0.0f;
-            if ((faces && !best_faces) || (faces == best_faces && in > best_in)) {
-                best_in = in;
-                best = p;
-                best_faces = faces;
-            }
-        }
+        const std::span<const std::uint32_t> all = locator.patches_of(hit.prim);
+        if (all.empty()) return Vec3::Constant(0.02f);
+        // The patches near x hold every patch that contains it; only when
+        // none does is the deepest one sought among all.
+        const std::span<const std::uint32_t> near = locator.near(hit.prim, x);
+        float inside = -lcts::kInfinity;
+        std::uint32_t best = near.empty() ? all[0] : deepest(near, x, ray.dir, inside);
+        if (!(inside >= 0.0f) && near.size() < all.size())
+            best = deepest(all, x, ray.dir, inside);
         const Vec3& n = sol.patches[best].normal;
         std::uint32_t id = best;
         while (!sol.elements[id].leaf()) {
