@@ -48,9 +48,11 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
     std::optional<ClusterLinkEvaluator> cluster_evaluator;
     std::optional<ClusterRefinement> clustering;
     if (params.clustering) {
+        clock.restart();
         build_clusters(sol, plane_tol);
         cluster_evaluator.emplace(sol, params, *oracle, plane_tol);
         clustering.emplace(sol, params, *cluster_evaluator, evaluator, refinement, power);
+        st.seconds_setup += clock.seconds();
     }
     if (params.max_memory > 0 && !clustering) {
         const double need = refinement.estimate_patch_links_bytes();
@@ -131,7 +133,9 @@ Solution solve(const lcts::Scene& scene, const SolverParams& params,
                const lcts::KdTree* tree) {
     Solution sol;
     sol.visibility = params.visibility;
+    const lcts::Stopwatch clock;
     sol.patches = make_patches(scene);
+    sol.stats.seconds_patches = clock.seconds();
     if (sol.patches.empty())
         throw lcts::InputError(scene.source, 0,
                                "the scene has no triangles or polygons to solve");

@@ -156,7 +156,10 @@ struct SolveStats {
     int refinement_rounds = 0, iterations = 0;
     double final_change = 0.0;
     lcts::OracleCounters visibility;
-    double seconds_setup = 0.0;  ///< oracle / acceleration structure build
+    /// Oracle, acceleration structures and (with clustering) the cluster
+    /// hierarchy; the caller adds its kd-tree build.
+    double seconds_setup = 0.0;
+    double seconds_patches = 0.0;  ///< make_patches, with the footprint cuts
     double seconds_refine = 0.0, seconds_visibility = 0.0, seconds_solve = 0.0;
     /// Power: emitted Σ E·A; absorbed Σ (1−ρ)·H·A over leaves; escaped: power
     /// leaving all leaves minus power the links deliver to receivers (what

@@ -17,8 +17,8 @@ double peak_memory_mb() {
 }
 
 nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
-                          const SolverParams& params, double seconds_output,
-                          double seconds_total, const std::string& command_line) {
+                          const SolverParams& params, const RunSeconds& seconds,
+                          const std::string& command_line) {
     const SolveStats& st = sol.stats;
     nlohmann::json j;
     j["version"] = LCTS_VERSION;
@@ -36,12 +36,15 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
     j["iterations"] = st.iterations;
     j["final_change"] = st.final_change;
     j["visibility_rays"] = st.visibility.rays;
-    j["seconds"] = {{"setup", st.seconds_setup},
+    j["seconds"] = {{"load", seconds.load},
+                    {"setup", st.seconds_setup},
+                    {"patches", st.seconds_patches},
                     {"refine", st.seconds_refine},
                     {"visibility", st.seconds_visibility},
                     {"solve", st.seconds_solve},
-                    {"output", seconds_output},
-                    {"total", seconds_total}};
+                    {"checks", seconds.checks},
+                    {"output", seconds.output},
+                    {"total", seconds.total}};
     j["visibility"] = {{"method", std::string(lcts::method_name(params.visibility))},
                        {"links", st.visibility.links},
                        {"rays", st.visibility.rays},

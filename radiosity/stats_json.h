@@ -10,12 +10,19 @@
 
 namespace radiosity {
 
-/// The statistics of a solve (keys in docs/stats.md). `seconds_output` and
-/// `seconds_total` are measured by the caller, `command_line` is the run's
-/// command line as typed.
+/// The phases of a run that the command measures around the solve.
+struct RunSeconds {
+    double load = 0.0;    ///< reading and repairing the scene files
+    double checks = 0.0;  ///< the orientation checks after the solve
+    double output = 0.0;  ///< the leaf mesh and every output file
+    double total = 0.0;   ///< the whole run
+};
+
+/// The statistics of a solve (keys in docs/stats.md); `command_line` is the
+/// run's command line as typed.
 nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
-                          const SolverParams& params, double seconds_output,
-                          double seconds_total, const std::string& command_line);
+                          const SolverParams& params, const RunSeconds& seconds,
+                          const std::string& command_line);
 
 /// Peak resident memory of this process in MB (VmHWM), 0 when unknown.
 double peak_memory_mb();

@@ -83,7 +83,10 @@ void run_solve(const SolveOptions& opt) {
         std::fprintf(stderr, "loading %s\n",
                      opt.input.files.empty() ? "the built-in Cornell box"
                                              : opt.input.files[0].c_str());
+    RunSeconds seconds;
+    lcts::Stopwatch clock;
     const lcts::Scene scene = load_input(opt.input);
+    seconds.load = clock.seconds();
     std::vector<std::string> warnings = repair_warnings(scene);
     for (const std::string& w : warnings)
         std::fprintf(stderr, "radiosity: warning: %s\n", w.c_str());
@@ -94,15 +97,17 @@ void run_solve(const SolveOptions& opt) {
     params.max_memory = opt.max_memory ? lcts::parse_memory_size(*opt.max_memory)
                                        : lcts::default_memory_budget();
 
-    lcts::Stopwatch clock;
+    clock.restart();
     const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
     const double tree_seconds = clock.seconds();
     Solution sol = solve(scene, params, &tree);
     sol.stats.seconds_setup += tree_seconds;
+    clock.restart();
     for (const std::string& w : orientation_warnings(scene, sol, tree)) {
         std::fprintf(stderr, "radiosity: warning: %s\n", w.c_str());
         warnings.push_back(w);
     }
+    seconds.checks = clock.seconds();
 
     // All outputs are staged and committed together: a failure leaves every
     // earlier file as it was.
@@ -115,8 +120,9 @@ void run_solve(const SolveOptions& opt) {
         files.stage(*outputs.png,
                     picture_file(*outputs.png, scene, sol, mesh, tree, opt.resolution));
     if (outputs.json) {
-        nlohmann::json stats = stats_json(scene, sol, params, clock.seconds(),
-                                          total.seconds(), command_line());
+        seconds.output = clock.seconds();
+        seconds.total = total.seconds();
+        nlohmann::json stats = stats_json(scene, sol, params, seconds, command_line());
         stats["warnings"] = warnings;
         files.stage(*outputs.json, stats.dump(2) + "\n");
     }
