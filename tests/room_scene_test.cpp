@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/scene/load.h"
 #include "radiosity/solver.h"
 #include "scenes/room/room.h"
@@ -35,18 +36,35 @@ std::string read(const std::filesystem::path& p) {
 
 TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
     const auto dir = temp_dir();
-    for (int boxes : {0, 7, 120}) {
+    // Up to 161 objects one light cell; 1000 objects make a floor of
+    // 44.7 m × 33.5 m, 4 × 3 cells of about 12 m.
+    for (const auto& [boxes, cells_x, cells_z] :
+         std::vector<std::array<int, 3>>{{0, 1, 1}, {7, 1, 1}, {120, 1, 1}, {161, 1, 1},
+                                         {162, 2, 1}, {1000, 4, 3}}) {
         const scenes::RoomParams params{boxes, 5};
         const auto path = dir / ("room" + std::to_string(boxes) + ".obj");
         scenes::write_room(params, path);
         const Scene scene = load_scene(path);
         EXPECT_EQ(static_cast<int>(scene.primitive_count()),
                   scenes::room_polygon_count(params));
-        // Floor, 4 walls, a ceiling of 3 × 3 quads whose centre is the light,
-        // and 5 faces per box; a shelf unit is two side panels of 5 faces and
-        // four raised boards of 4 (no end faces: the panels close them).
+        // Floor, 4 walls, a ceiling of (2 cells_x + 1) × (2 cells_z + 1) quads,
+        // one light in each cell, and 5 faces per box; a shelf unit is two side
+        // panels of 5 faces and four raised boards of 4 (no end faces: the
+        // panels close them).
+        // Larger rooms may leave out an object that finds no free place.
         const int shelves = boxes / 4, plain = boxes - shelves;
-        EXPECT_EQ(scenes::room_polygon_count(params), 14 + 5 * plain + 26 * shelves);
+        const int ceiling = (2 * cells_x + 1) * (2 * cells_z + 1);
+        if (boxes <= 120)
+            EXPECT_EQ(scenes::room_polygon_count(params),
+                      5 + ceiling + 5 * plain + 26 * shelves)
+                << boxes << " objects";
+        int ceiling_quads = 0;
+        for (std::uint32_t p = 0; p < scene.primitive_count(); ++p) {
+            const auto v = scene.geometry.polygon_vertices(p);
+            ceiling_quads += std::all_of(v.begin(), v.end(),
+                                         [](const Vec3& x) { return x.y() == 3.0f; });
+        }
+        EXPECT_EQ(ceiling_quads, ceiling) << boxes << " objects";
         ASSERT_TRUE(scene.camera.has_value());
         // The room's size as documented: 3 m high, w · d = max(24, 1.5 boxes),
         // w / d = 4 / 3; every primitive lies inside it.
@@ -56,14 +74,22 @@ TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
         room.extend(Vec3::Zero());
         room.extend(Vec3(w, 3.0f, d) * (1.0f + 1e-6f));
         int emitters = 0;
+        double light_area = 0.0;
         for (std::uint32_t p = 0; p < scene.primitive_count(); ++p) {
-            emitters += scene.material_of(p).emission.maxCoeff() > 0;
+            if (scene.material_of(p).emission.maxCoeff() > 0) {
+                ++emitters;
+                light_area += 0.5 * newell_normal(scene.geometry.polygon_vertices(p)).norm();
+                EXPECT_LT(scene.geometry.normal(p, scene.geometry.bounds(p).center()).y(),
+                          -0.999f)
+                    << "a light faces down";
+            }
             const Aabb b = scene.geometry.bounds(p);
             EXPECT_TRUE(room.contains(b.lo) && room.contains(b.hi))
                 << "primitive " << p << " (line " << scene.prim_line[p]
                 << ") outside the room";
         }
-        EXPECT_EQ(emitters, 1);
+        EXPECT_EQ(emitters, cells_x * cells_z) << boxes << " objects";
+        EXPECT_NEAR(light_area, 0.04 * w * d, 1e-4 * w * d);
         EXPECT_NEAR(scene.geometry.bounds().extent().x(), w, 1e-5f * w);
         EXPECT_NEAR(scene.geometry.bounds().extent().z(), d, 1e-5f * d);
         EXPECT_FLOAT_EQ(scene.geometry.bounds().hi.y(), 3.0f);

@@ -1,5 +1,6 @@
 #include "scenes/room/room.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -17,6 +18,8 @@ namespace {
 
 constexpr float kHeight = 3.0f;
 constexpr float kShelfHeight = 2.0f;
+// Spacing of the ceiling lights, metres.
+constexpr float kLightPitch = 12.0f;
 
 struct Quad {
     std::array<Vec3, 4> v;
@@ -85,9 +88,10 @@ Room build_room(const RoomParams& params) {
     const float w = room.width, d = room.depth, h = kHeight;
 
     // Floor, walls and ceiling face into the room: counter-clockwise seen from
-    // inside. The light (4% of the ceiling, facing down) is set into the
-    // ceiling, the centre cell of a 3 × 3 grid of ceiling quads, so that the
-    // room is closed and has no T-junction.
+    // inside. The lights (4% of the ceiling, facing down) are set into the
+    // ceiling: one panel centred in each cell of a grid of about kLightPitch
+    // metres, the ceiling around them a (2k + 1) × (2k' + 1) grid of quads, so
+    // that the room is closed and has no T-junction.
     room.quads.push_back(
         {{Vec3(0, 0, 0), Vec3(0, 0, d), Vec3(w, 0, d), Vec3(w, 0, 0)}, kFloor});  // +y
     room.quads.push_back(
@@ -98,19 +102,52 @@ Room build_room(const RoomParams& params) {
         {{Vec3(0, 0, 0), Vec3(w, 0, 0), Vec3(w, h, 0), Vec3(0, h, 0)}, kWall});  // +z
     room.quads.push_back(
         {{Vec3(0, 0, d), Vec3(0, h, d), Vec3(w, h, d), Vec3(w, 0, d)}, kWall});  // -z
-    const float lw = 0.2f * w, ld = 0.2f * d;
-    const float xs[4] = {0.0f, 0.5f * (w - lw), 0.5f * (w + lw), w};
-    const float zs[4] = {0.0f, 0.5f * (d - ld), 0.5f * (d + ld), d};
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
+    // Grid lines of one axis of length `len`: per light cell its panel's two
+    // edges (a fifth of the cell, centred), and both ends.
+    auto ceiling_lines = [](float len) {
+        const int cells = std::max(1, static_cast<int>(std::lround(len / kLightPitch)));
+        const float pitch = len / static_cast<float>(cells);
+        std::vector<float> lines{0.0f};
+        for (int c = 0; c < cells; ++c) {
+            const float centre = (static_cast<float>(c) + 0.5f) * pitch;
+            lines.push_back(centre - 0.1f * pitch);
+            lines.push_back(centre + 0.1f * pitch);
+        }
+        lines.push_back(len);
+        return lines;
+    };
+    const std::vector<float> xs = ceiling_lines(w), zs = ceiling_lines(d);
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i)
+        for (std::size_t j = 0; j + 1 < zs.size(); ++j)
             room.quads.push_back({{Vec3(xs[i], h, zs[j]), Vec3(xs[i + 1], h, zs[j]),
                                    Vec3(xs[i + 1], h, zs[j + 1]), Vec3(xs[i], h, zs[j + 1])},
-                                  i == 1 && j == 1 ? kLight : kWall});  // -y
+                                  i % 2 == 1 && j % 2 == 1 ? kLight : kWall});  // -y
 
     // Objects: rejection sampling of non-overlapping footprints.
     std::mt19937 rng(params.seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<Footprint> placed;
+    // Placed footprints by cell of a grid of kPlacementCell metres: two that
+    // overlap (radii <= 0.73 m, 2 cm apart) lie in neighbouring cells.
+    constexpr float kPlacementCell = 1.5f;
+    const int cells_x = static_cast<int>(w / kPlacementCell) + 1;
+    const int cells_z = static_cast<int>(d / kPlacementCell) + 1;
+    std::vector<std::vector<Footprint>> placed(static_cast<std::size_t>(cells_x * cells_z));
+    auto cell_of = [&](float x, float z) {
+        return std::pair{std::clamp(static_cast<int>(x / kPlacementCell), 0, cells_x - 1),
+                         std::clamp(static_cast<int>(z / kPlacementCell), 0, cells_z - 1)};
+    };
+    auto free_place = [&](const Footprint& f) {
+        const auto [cx, cz] = cell_of(f.x, f.z);
+        for (int gx = std::max(0, cx - 1); gx <= std::min(cells_x - 1, cx + 1); ++gx)
+            for (int gz = std::max(0, cz - 1); gz <= std::min(cells_z - 1, cz + 1); ++gz)
+                for (const Footprint& g : placed[static_cast<std::size_t>(gz * cells_x + gx)]) {
+                    const float dx = f.x - g.x, dz = f.z - g.z;
+                    if (dx * dx + dz * dz <
+                        (f.radius + g.radius + 0.02f) * (f.radius + g.radius + 0.02f))
+                        return false;
+                }
+        return true;
+    };
     for (int i = 0; i < params.boxes; ++i) {
         const bool shelf = i % 4 == 3;
         const float hx = shelf ? 0.4f + 0.3f * unit(rng) : 0.1f + 0.3f * unit(rng);
@@ -124,18 +161,11 @@ Room build_room(const RoomParams& params) {
         for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
             f = {radius + 0.05f + (w - 2 * radius - 0.1f) * unit(rng),
                  radius + 0.05f + (d - 2 * radius - 0.1f) * unit(rng), radius};
-            ok = true;
-            for (const Footprint& g : placed) {
-                const float dx = f.x - g.x, dz = f.z - g.z;
-                if (dx * dx + dz * dz <
-                    (f.radius + g.radius + 0.02f) * (f.radius + g.radius + 0.02f)) {
-                    ok = false;
-                    break;
-                }
-            }
+            ok = free_place(f);
         }
-        if (!ok) continue;  // very rare: the floor is sized for all objects
-        placed.push_back(f);
+        if (!ok) continue;  // no free place found: the object is left out
+        const auto [cx, cz] = cell_of(f.x, f.z);
+        placed[static_cast<std::size_t>(cz * cells_x + cx)].push_back(f);
         const Vec3 base(f.x, 0.0f, f.z);
         if (!shelf) {
             add_box(base, hx, hy, hz, angle, colour, true, room.quads);
