@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include "lcts/util/timer.h"
@@ -60,10 +59,8 @@ float ClusterLinkEvaluator::transport_bound(NodeId receiver, NodeId source) cons
     const Vec3d gap =
         (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec3::Zero()).cast<double>();
     const double d2 = gap.squaredNorm();
-    const double bound = node_area(m_sol, source) / (std::numbers::pi * d2);
-    constexpr double kMax = std::numeric_limits<float>::max();
-    return d2 > 0.0 && bound < kMax ? static_cast<float>(bound)
-                                    : static_cast<float>(kMax);
+    if (!(d2 > 0.0)) return 1.0f;
+    return static_cast<float>(std::min(1.0, node_area(m_sol, source) / (std::numbers::pi * d2)));
 }
 
 std::uint32_t ClusterLinkEvaluator::pick_patch(NodeId n, float u) const {
@@ -119,6 +116,8 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
     const double area = node_area(m_sol, source);
     link.form_factor = static_cast<float>(area * kernel_sum / n);
     link.visibility = kernel_sum > 0.0 ? static_cast<float>(open / kernel_sum) : 0.0f;
+    if (link.form_factor * link.visibility > link.form_factor_max)
+        link.form_factor = link.form_factor_max / link.visibility;
     return link;
 }
 

@@ -30,14 +30,17 @@ class ClusterLinkEvaluator {
     /// or a planar cluster) has the other end's box on or behind its plane.
     bool exchanges(NodeId receiver, NodeId source) const;
 
-    /// An upper bound of T without visibility: A_s / (π d²), d the distance
-    /// between the ends' boxes (cos θ ≤ 1 at both ends); the largest float
-    /// when the boxes touch.
+    /// An upper bound of the transport T·V: min(A_s / (π d²), 1), d the
+    /// distance between the ends' boxes (cos θ ≤ 1 at both ends; 1 when the
+    /// boxes touch: what a point of the receiver sees of the source is at most
+    /// all its hemisphere, a form factor of 1).
     float transport_bound(NodeId receiver, NodeId source) const;
 
     /// The link receiver ← source (not both patches, not one node twice):
     /// form_factor the unoccluded T, visibility V, form_factor_max
-    /// transport_bound. Casts SolverParams::rays segments through the oracle,
+    /// transport_bound; when the sampled T·V exceeds the bound, form_factor is
+    /// lowered to bound / V, so that a link's error never exceeds the bound
+    /// that kept it. Casts SolverParams::rays segments through the oracle,
     /// each as a one-segment query between the two patches its end points lie
     /// on, so every backend answers it alike. Only segments whose end points
     /// face each other (cos θ > 0 at both ends' patches) are cast and count
