@@ -47,7 +47,10 @@ void run(const lcts::Scene& scene, const SolverParams& params, const lcts::KdTre
     Refinement refinement(sol, params, evaluator, power, min_area, floor);
     std::optional<ClusterLinkEvaluator> cluster_evaluator;
     std::optional<ClusterRefinement> clustering;
-    if (params.clustering) {
+    st.clustered = params.clustering == Clustering::On ||
+                   (params.clustering == Clustering::Auto &&
+                    sol.patches.size() >= kClusteringFromPatches);
+    if (st.clustered) {
         clock.restart();
         build_clusters(sol, plane_tol);
         cluster_evaluator.emplace(sol, params, *oracle, plane_tol);

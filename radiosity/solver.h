@@ -16,10 +16,26 @@
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/scene.h"
+#include "lcts/util/enum_names.h"
 #include "lcts/visibility/oracle.h"
 #include "radiosity/patches.h"
 
 namespace radiosity {
+
+/// Whether the solver clusters (SolverParams::clustering).
+enum class Clustering : std::uint8_t { Auto, Off, On };
+
+/// The names of the clustering settings on the command line.
+inline constexpr lcts::NameTable<Clustering, 3> kClusteringNames{{
+    {Clustering::Auto, "auto"},
+    {Clustering::Off, "off"},
+    {Clustering::On, "on"},
+}};
+
+/// Patches from which Clustering::Auto clusters: measured on generated rooms
+/// (docs/design-notes.md, "Clustering"), from about 1000 patches clustering
+/// takes two thirds of the time or less at the same escaped power.
+inline constexpr std::size_t kClusteringFromPatches = 1000;
 
 /// Solver settings. Defaults give a good-looking Cornell box in about a second.
 struct SolverParams {
@@ -67,12 +83,12 @@ struct SolverParams {
     /// Record per link what the oracle based its answer on (Link::detail), for
     /// the links file. Changes no answer; costs memory only when set.
     bool keep_link_details = false;
-    /// Volume clustering (Sillion 1995, isotropic clusters): a cluster
+    /// Volume clustering (Smits et al. 1994, Sillion 1995): a cluster
     /// hierarchy over the patches and links between clusters, a cluster and a
     /// patch, and patches, refined from one root–root self link instead of
-    /// linking every pair of facing patches. Off: the all-pairs initial
-    /// linking (see docs/design-notes.md, "Clustering").
-    bool clustering = false;
+    /// linking every pair of facing patches (Off; see docs/design-notes.md,
+    /// "Clustering"). Auto clusters from kClusteringFromPatches patches on.
+    Clustering clustering = Clustering::Auto;
 };
 
 /// A quadtree element: a convex triangle or quad of one patch. Corners carry
@@ -166,6 +182,7 @@ struct SolveStats {
     /// leaves the scene or hits non-patch primitives).
     double emitted = 0.0, absorbed = 0.0, escaped = 0.0;
     int threads = 1;
+    bool clustered = false;  ///< the solve clustered (SolverParams::clustering)
     /// Refinement stopped early at SolverParams::max_memory: the solution is
     /// coarser than the thresholds ask for.
     bool budget_reached = false;

@@ -72,7 +72,7 @@ nlohmann::json stats_json(const lcts::Scene& scene, const Solution& sol,
     j["min_area"] = params.min_area;
     j["tolerance"] = params.tolerance;
     j["rays_per_link"] = params.rays;
-    j["clustering"] = params.clustering;
+    j["clustering"] = st.clustered;
     j["form_factor_points"] = params.ff_points;
     nlohmann::json patches = nlohmann::json::array();
     for (std::uint32_t p = 0; p < sol.patches.size(); ++p) {

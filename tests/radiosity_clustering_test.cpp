@@ -68,7 +68,7 @@ class Clustering : public lcts::test::TempDirTest {
 SolverParams clustered(double eps) {
     SolverParams p;
     p.eps = eps;
-    p.clustering = true;
+    p.clustering = radiosity::Clustering::On;
     return p;
 }
 
@@ -107,11 +107,12 @@ TEST_F(Clustering, FurnaceOfManySmallPolygonsIsUniform) {
 
 // A generated room (8 objects, 125 polygons) at eps 1e-3 with clustering and
 // without: the area-weighted mean of every material's leaves (the light's
-// colour channel) agrees within 2 % (measured: worst 0.84 %, a box).
+// colour channel) agrees within 2 % (measured: worst 0.82 %, a box).
 TEST_F(Clustering, RoomAgreesWithTheUnclusteredSolution) {
     const lcts::Scene scene = room(8, 7);
     SolverParams off;
     off.eps = 1e-3;
+    off.clustering = radiosity::Clustering::Off;
     const Solution a = solve(scene, off);
     const Solution b = solve(scene, clustered(1e-3));
     EXPECT_GT(b.stats.cluster_links, 0u);
@@ -200,6 +201,23 @@ TEST_F(Clustering, ScenesOfNoOneOrOnlyCoplanarPolygons) {
     for (std::uint32_t id : plane.leaves())
         EXPECT_EQ(plane.elements[id].radiosity,
                   plane.patches[plane.elements[id].patch].emission);
+}
+
+// By default the solver clusters from kClusteringFromPatches patches on: a
+// tiled box of 6 × 13² = 1014 tiles clusters, one of 6 × 12² = 864 does not.
+TEST_F(Clustering, AutoClustersFromAThousandPatches) {
+    ASSERT_EQ(radiosity::kClusteringFromPatches, 1000u);
+    SolverParams p;
+    p.eps = 1e-2;
+    p.rays = 1;
+    ASSERT_EQ(p.clustering, radiosity::Clustering::Auto);
+    const Solution big = solve(tiled_cube(13, Vec3::Constant(0.5f), Vec3::Ones()), p);
+    EXPECT_TRUE(big.stats.clustered);
+    EXPECT_EQ(big.stats.clusters, 1013u);
+    const Solution small = solve(tiled_cube(12, Vec3::Constant(0.5f), Vec3::Ones()), p);
+    EXPECT_FALSE(small.stats.clustered);
+    EXPECT_EQ(small.stats.clusters, 0u);
+    EXPECT_EQ(small.stats.cluster_links, 0u);
 }
 
 // The hierarchy: every cluster's area, box and patch range agree with its
