@@ -61,10 +61,16 @@ double Refinement::estimated_bytes() const {
         if (r < m_states.size())
             for (const lcts::OracleStatePtr& s : m_states[r]) held += s != nullptr;
     }
+    // Cluster links (with clustering) hold no oracle state.
+    std::size_t cluster_links = 0;
+    for (const auto& l : m_sol.links_to_clusters) cluster_links += l.size();
+    for (const auto& l : m_sol.links_from_clusters) cluster_links += l.size();
     const double base = sizeof(Link) + sizeof(lcts::OracleStatePtr);
     return static_cast<double>(m_sol.elements.size()) * sizeof(Element) +
            static_cast<double>(links) * base +
-           static_cast<double>(held) * (link_bytes() - base);
+           static_cast<double>(held) * (link_bytes() - base) +
+           static_cast<double>(m_sol.clusters.size()) * sizeof(Cluster) +
+           static_cast<double>(cluster_links) * sizeof(Link);
 }
 
 void Refinement::link_patches() {

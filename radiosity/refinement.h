@@ -39,7 +39,8 @@ class Refinement {
     /// round would exceed SolverParams::max_memory (budget_reached()).
     bool round();
     bool budget_reached() const { return m_budget_reached; }
-    /// Estimated bytes held now: elements, links, oracle states.
+    /// Estimated bytes held now: elements, links, oracle states, and with
+    /// clustering the clusters and their links.
     double estimated_bytes() const;
     /// Refinement is over: drops links that carry nothing (kept so far to be
     /// refined) and releases every oracle state.

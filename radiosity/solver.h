@@ -78,7 +78,8 @@ struct SolverParams {
     /// Refinement stops before a round whose estimate would exceed it (the
     /// solution stays valid and SolveStats::budget_reached says so), and a
     /// scene whose top-level links alone would exceed it is refused. With
-    /// clustering the estimate counts element links only.
+    /// clustering the estimate counts the clusters and their links too, but
+    /// only element refinement stops at it, and nothing is refused up front.
     std::uint64_t max_memory = 0;
     /// Record per link what the oracle based its answer on (Link::detail), for
     /// the links file. Changes no answer; costs memory only when set.
