@@ -232,37 +232,99 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> p
 std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     std::vector<std::vector<Vec3d>> pieces, std::span<const std::vector<Vec3d>> cuts,
     const Vec3d& normal, double tolerance) {
+    if (pieces.empty() || cuts.empty()) return pieces;
     // A piece whose box misses a cut's box keeps its shape (the overlap test of
-    // subtract_convex_polygon would find nothing to remove), so only pieces
-    // near a cut are cut: the work grows with the cuts' neighbours, not with
-    // every piece for every cut.
+    // subtract_convex_polygon would find nothing to remove), so each cut is
+    // applied only to the pieces whose boxes a grid finds near it. The pieces
+    // form a list in the order of cutting every piece by every cut in turn: a
+    // piece cut in two or more is replaced in place by its parts, in order.
+    constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+    struct Piece {
+        std::vector<Vec3d> loop;
+        Eigen::AlignedBox3d box;
+        std::size_t next;          // the following piece, kNone at the end
+        std::size_t seen = kNone;  // the last cut that looked at it
+        bool alive = true;
+    };
     const auto box_of = [](std::span<const Vec3d> loop) {
         Eigen::AlignedBox3d b;
         for (const Vec3d& v : loop) b.extend(v);
         return b;
     };
-    std::vector<Eigen::AlignedBox3d> boxes;
-    for (const std::vector<Vec3d>& p : pieces) boxes.push_back(box_of(p));
-    for (const std::vector<Vec3d>& cut : cuts) {
-        const Eigen::AlignedBox3d cut_box = box_of(cut);
-        std::vector<std::vector<Vec3d>> rest;
-        std::vector<Eigen::AlignedBox3d> rest_boxes;
-        for (std::size_t k = 0; k < pieces.size(); ++k) {
-            if (!boxes[k].intersects(cut_box)) {
-                rest.push_back(std::move(pieces[k]));
-                rest_boxes.push_back(boxes[k]);
+    std::vector<Piece> list;
+    Eigen::AlignedBox3d all;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+        list.push_back({std::move(pieces[k]), {}, k + 1 < pieces.size() ? k + 1 : kNone});
+        list.back().box = box_of(list.back().loop);
+        all.extend(list.back().box);
+    }
+    // The grid: about one cell per cut, over the two axes other than the one
+    // the pieces extend least along.
+    const Vec3d extent = all.sizes();
+    int thin_axis = 0;
+    extent.minCoeff(&thin_axis);
+    const int axis_u = (thin_axis + 1) % 3, axis_v = (thin_axis + 2) % 3;
+    const int n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(cuts.size()))),
+                             1, 512);
+    const auto cell = [&](double x, int axis) {
+        const double size = extent[axis];
+        const double c = size > 0.0 ? (x - all.min()[axis]) / size * n : 0.0;
+        if (!(c > 0.0)) return 0;
+        return c < n - 1 ? static_cast<int>(c) : n - 1;
+    };
+    std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(n) * n);
+    const auto insert = [&](std::size_t id) {
+        const Eigen::AlignedBox3d& b = list[id].box;
+        for (int v = cell(b.min()[axis_v], axis_v); v <= cell(b.max()[axis_v], axis_v); ++v)
+            for (int u = cell(b.min()[axis_u], axis_u); u <= cell(b.max()[axis_u], axis_u);
+                 ++u)
+                grid[static_cast<std::size_t>(v) * n + u].push_back(id);
+    };
+    for (std::size_t k = 0; k < list.size(); ++k) insert(k);
+
+    std::vector<std::size_t> near;
+    for (std::size_t c = 0; c < cuts.size(); ++c) {
+        const Eigen::AlignedBox3d cut_box = box_of(cuts[c]);
+        near.clear();
+        for (int v = cell(cut_box.min()[axis_v], axis_v);
+             v <= cell(cut_box.max()[axis_v], axis_v); ++v)
+            for (int u = cell(cut_box.min()[axis_u], axis_u);
+                 u <= cell(cut_box.max()[axis_u], axis_u); ++u)
+                for (const std::size_t id : grid[static_cast<std::size_t>(v) * n + u]) {
+                    Piece& p = list[id];
+                    if (p.seen == c || !p.alive) continue;
+                    p.seen = c;
+                    if (p.box.intersects(cut_box)) near.push_back(id);
+                }
+        for (const std::size_t id : near) {
+            std::vector<std::vector<Vec3d>> parts =
+                subtract_convex_polygon(list[id].loop, cuts[c], normal, tolerance);
+            if (parts.empty()) {
+                list[id].alive = false;
                 continue;
             }
-            for (std::vector<Vec3d>& r :
-                 subtract_convex_polygon(pieces[k], cut, normal, tolerance)) {
-                rest_boxes.push_back(box_of(r));
-                rest.push_back(std::move(r));
+            // The first part takes the piece's place (its box only shrinks, so
+            // its grid cells still cover it); the others follow it.
+            std::size_t at = id;
+            for (std::size_t i = 0; i < parts.size(); ++i) {
+                Eigen::AlignedBox3d box = box_of(parts[i]);
+                if (i == 0) {
+                    list[id].loop = std::move(parts[0]);
+                    list[id].box = box;
+                    continue;
+                }
+                list.push_back({std::move(parts[i]), box, list[at].next, c});
+                const std::size_t added = list.size() - 1;
+                list[at].next = added;
+                at = added;
+                insert(added);
             }
         }
-        pieces = std::move(rest);
-        boxes = std::move(rest_boxes);
     }
-    return pieces;
+    std::vector<std::vector<Vec3d>> out;
+    for (std::size_t id = 0; id != kNone; id = list[id].next)
+        if (list[id].alive) out.push_back(std::move(list[id].loop));
+    return out;
 }
 
 }  // namespace lcts
