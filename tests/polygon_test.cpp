@@ -118,6 +118,36 @@ TEST(Polygon, SubtractConvexMatchesPointClassification) {
     }
 }
 
+// Many cuts at once (a floor around hundreds of footprints): exactly the
+// pieces, in the same order, of cutting every piece left by each cut in turn,
+// on a tilted plane; cuts overlap each other, stick out of the floor or miss it.
+TEST(Polygon, SubtractManyCutsEqualsCuttingEveryPieceInTurn) {
+    const Frame f = tilted_frame();
+    const double tol = 1e-9;
+    for (std::uint32_t seed = 0; seed < 4; ++seed) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        const std::vector<std::vector<Vec3d>> floor = {
+            {f.at(-1, -1), f.at(0.2, -1), f.at(0.2, 1), f.at(-1, 1)},
+            {f.at(0.2, -1), f.at(1, -1), f.at(1, 1), f.at(0.2, 1)}};
+        std::vector<std::vector<Vec3d>> cuts;
+        for (int k = 0; k < 300; ++k)
+            cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2, 2.4 * unit(rng) - 1.2,
+                                         0.02 + 0.1 * unit(rng)));
+        std::vector<std::vector<Vec3d>> expect = floor;
+        for (const auto& cut : cuts) {
+            std::vector<std::vector<Vec3d>> rest;
+            for (const auto& p : expect)
+                for (auto& r : subtract_convex_polygon(p, cut, f.n, tol))
+                    rest.push_back(std::move(r));
+            expect = std::move(rest);
+        }
+        const auto got = subtract_convex_polygons(floor, cuts, f.n, tol);
+        ASSERT_GT(expect.size(), 300u) << "seed " << seed;
+        EXPECT_EQ(got, expect) << "seed " << seed;
+    }
+}
+
 TEST(Polygon, SubtractConvexSpecialCases) {
     const Frame f = tilted_frame();
     auto square = [&](double x0, double y0, double x1, double y1) {
