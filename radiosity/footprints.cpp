@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 #include <utility>
 
 #include "lcts/geometry/polygon.h"
@@ -111,10 +113,40 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
     auto meets = [&](const Vec3& p, const Vec3& q) {
         return (p - q).cast<double>().squaredNorm() <= tol2;
     };
+    // The edges' starts by cell of a grid four tolerances wide (hashed): the
+    // starts that meet an end lie in the cells within the tolerance of it.
+    const double cell_size = 4.0 * m_tolerance;
+    auto cell_of = [&](double x) {
+        return static_cast<std::int64_t>(std::clamp(std::floor(x / cell_size), -1e18, 1e18));
+    };
+    auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+        constexpr std::uint64_t kMask = (1u << 21) - 1;
+        return (static_cast<std::uint64_t>(x) & kMask) << 42 |
+               (static_cast<std::uint64_t>(y) & kMask) << 21 |
+               (static_cast<std::uint64_t>(z) & kMask);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> starts;
+    std::size_t indexed = 0;
+    auto index_new_edges = [&] {
+        for (; indexed < edges.size(); ++indexed) {
+            const Vec3& a = edges[indexed].a;
+            starts[key(cell_of(a.x()), cell_of(a.y()), cell_of(a.z()))].push_back(indexed);
+        }
+    };
+    // The first unused edge (by index) that starts where `end` is.
     auto continuation = [&](const Vec3& end) {
-        for (std::size_t k = 0; k < edges.size(); ++k)
-            if (!edges[k].used && meets(edges[k].a, end)) return k;
-        return edges.size();
+        index_new_edges();
+        std::size_t best = edges.size();
+        const double t = m_tolerance;
+        for (std::int64_t x = cell_of(end.x() - t); x <= cell_of(end.x() + t); ++x)
+            for (std::int64_t y = cell_of(end.y() - t); y <= cell_of(end.y() + t); ++y)
+                for (std::int64_t z = cell_of(end.z() - t); z <= cell_of(end.z() + t); ++z) {
+                    const auto it = starts.find(key(x, y, z));
+                    if (it == starts.end()) continue;
+                    for (const std::size_t k : it->second)
+                        if (k < best && !edges[k].used && meets(edges[k].a, end)) best = k;
+                }
+        return best;
     };
     for (std::size_t s = 0; s < edges.size(); ++s) {
         if (edges[s].used) continue;
