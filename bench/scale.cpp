@@ -33,9 +33,9 @@ struct Run {
     int boxes = 0;
     bool clustering = false;
     int threads = 1;
-    double polygons = 0, patches = 0, seconds = 0, refine = 0, visibility = 0,
-           solve = 0, other = 0, peak_mb = 0, links = 0, cluster_links = 0, rays = 0,
-           leaves = 0, escaped = 0;
+    double polygons = 0, patches = 0, seconds = 0, refine = 0, visibility = 0, solve = 0,
+           other = 0, peak_mb = 0, links = 0, cluster_links = 0, rays = 0, leaves = 0,
+           escaped = 0;
 };
 
 std::string read_file(const fs::path& p) {
@@ -110,8 +110,8 @@ void panel(std::ostream& svg, double x0, double y0, double w, double h,
         const double x = px(std::pow(10.0, e));
         svg << "<line x1='" << x << "' y1='" << y0 << "' x2='" << x << "' y2='" << y0 + h
             << "' stroke='#ddd'/>\n<text x='" << x << "' y='" << y0 + h + 16
-            << "' text-anchor='middle' font-size='11'>10<tspan dy='-5' font-size='8'>" << e
-            << "</tspan></text>\n";
+            << "' text-anchor='middle' font-size='11'>10<tspan dy='-5' font-size='8'>"
+            << e << "</tspan></text>\n";
     }
     for (double e = ly0; e <= ly1; ++e) {
         const double y = py(std::pow(10.0, e));
@@ -196,9 +196,9 @@ int main(int argc, char** argv) {
                 const fs::path json = work / (tag + ".json"), png = work / (tag + ".png");
                 std::ostringstream cmd;
                 cmd << radiosity.string() << " solve " << scene << " -o "
-                    << (work / (tag + ".vtp")) << " --stats " << json << " --image " << png
-                    << " --clustering " << (clustering ? "on" : "off") << " --threads "
-                    << threads << " --quiet >/dev/null";
+                    << (work / (tag + ".vtp")) << " --stats " << json << " --image "
+                    << png << " --clustering " << (clustering ? "on" : "off")
+                    << " --threads " << threads << " --quiet >/dev/null";
                 std::cerr << tag << "\n";
                 if (run(cmd.str())) return 1;
                 fs::remove(work / (tag + ".vtp"));
@@ -236,7 +236,8 @@ int main(int argc, char** argv) {
        << "Written by `bench_scale` (`build/bin/bench_scale" << (quick ? " --quick" : "")
        << (million ? " --million" : "") << "` from the project root). CPU: " << cpu_line()
        << ".\n\n"
-       << "Each row is one `radiosity solve` of `radiosity scene room --boxes N --seed 1` "
+       << "Each row is one `radiosity solve` of `radiosity scene room --boxes N --seed "
+          "1` "
           "at the defaults (eps 1e-4, 16 rays, kd oracle) but `--clustering` and "
           "`--threads`, writing the `.vtp`, the stats and the picture. *Wall* is the "
           "stats' `seconds.total`; *other* is what is neither refinement nor "
@@ -251,14 +252,15 @@ int main(int argc, char** argv) {
        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Run& r : runs) {
         char line[512];
-        std::snprintf(line, sizeof line,
-                      "| %d | %s | %s | %s | %d | %.1f | %.1f (%.1f) | %.1f | %.1f | %.0f | "
-                      "%s (%s) | %s | %s | %.2f %% |\n",
-                      r.boxes, count(r.polygons).c_str(), count(r.patches).c_str(),
-                      r.clustering ? "on" : "off", r.threads, r.seconds, r.refine,
-                      r.visibility, r.solve, r.other, r.peak_mb, count(r.links).c_str(),
-                      count(r.cluster_links).c_str(), count(r.leaves).c_str(),
-                      count(r.rays).c_str(), 100.0 * r.escaped);
+        std::snprintf(
+            line, sizeof line,
+            "| %d | %s | %s | %s | %d | %.1f | %.1f (%.1f) | %.1f | %.1f | %.0f | "
+            "%s (%s) | %s | %s | %.2f %% |\n",
+            r.boxes, count(r.polygons).c_str(), count(r.patches).c_str(),
+            r.clustering ? "on" : "off", r.threads, r.seconds, r.refine, r.visibility,
+            r.solve, r.other, r.peak_mb, count(r.links).c_str(),
+            count(r.cluster_links).c_str(), count(r.leaves).c_str(),
+            count(r.rays).c_str(), 100.0 * r.escaped);
         md << line;
     }
 

@@ -60,7 +60,8 @@ float ClusterLinkEvaluator::transport_bound(NodeId receiver, NodeId source) cons
         (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec3::Zero()).cast<double>();
     const double d2 = gap.squaredNorm();
     if (!(d2 > 0.0)) return 1.0f;
-    return static_cast<float>(std::min(1.0, node_area(m_sol, source) / (std::numbers::pi * d2)));
+    return static_cast<float>(
+        std::min(1.0, node_area(m_sol, source) / (std::numbers::pi * d2)));
 }
 
 std::uint32_t ClusterLinkEvaluator::pick_patch(NodeId n, float u) const {

@@ -117,7 +117,8 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
     // starts that meet an end lie in the cells within the tolerance of it.
     const double cell_size = 4.0 * m_tolerance;
     auto cell_of = [&](double x) {
-        return static_cast<std::int64_t>(std::clamp(std::floor(x / cell_size), -1e18, 1e18));
+        return static_cast<std::int64_t>(
+            std::clamp(std::floor(x / cell_size), -1e18, 1e18));
     };
     auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
         constexpr std::uint64_t kMask = (1u << 21) - 1;
@@ -130,7 +131,8 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
     auto index_new_edges = [&] {
         for (; indexed < edges.size(); ++indexed) {
             const Vec3& a = edges[indexed].a;
-            starts[key(cell_of(a.x()), cell_of(a.y()), cell_of(a.z()))].push_back(indexed);
+            starts[key(cell_of(a.x()), cell_of(a.y()), cell_of(a.z()))].push_back(
+                indexed);
         }
     };
     // The first unused edge (by index) that starts where `end` is.
@@ -140,11 +142,13 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
         const double t = m_tolerance;
         for (std::int64_t x = cell_of(end.x() - t); x <= cell_of(end.x() + t); ++x)
             for (std::int64_t y = cell_of(end.y() - t); y <= cell_of(end.y() + t); ++y)
-                for (std::int64_t z = cell_of(end.z() - t); z <= cell_of(end.z() + t); ++z) {
+                for (std::int64_t z = cell_of(end.z() - t); z <= cell_of(end.z() + t);
+                     ++z) {
                     const auto it = starts.find(key(x, y, z));
                     if (it == starts.end()) continue;
                     for (const std::size_t k : it->second)
-                        if (k < best && !edges[k].used && meets(edges[k].a, end)) best = k;
+                        if (k < best && !edges[k].used && meets(edges[k].a, end))
+                            best = k;
                 }
         return best;
     };

@@ -69,7 +69,8 @@ PatchLocator::PatchLocator(std::span<const InputPatch> patches, std::size_t prim
 
         // Each patch goes into every cell its padded box overlaps, in patch
         // order: count, then fill.
-        const auto cells = static_cast<std::size_t>(g.nu) * static_cast<std::size_t>(g.nv);
+        const auto cells =
+            static_cast<std::size_t>(g.nu) * static_cast<std::size_t>(g.nv);
         std::vector<std::array<int, 4>> range(ids.size());
         std::vector<std::uint32_t> count(cells + 1, 0);
         for (std::size_t j = 0; j < ids.size(); ++j) {
@@ -108,8 +109,8 @@ PatchLocator::PatchLocator(std::span<const InputPatch> patches, std::size_t prim
 }
 
 std::span<const std::uint32_t> PatchLocator::patches_of(std::uint32_t prim) const {
-    return std::span<const std::uint32_t>(m_prim_ids).subspan(
-        m_prim_begin[prim], m_prim_begin[prim + 1] - m_prim_begin[prim]);
+    return std::span<const std::uint32_t>(m_prim_ids)
+        .subspan(m_prim_begin[prim], m_prim_begin[prim + 1] - m_prim_begin[prim]);
 }
 
 std::span<const std::uint32_t> PatchLocator::near(std::uint32_t prim,

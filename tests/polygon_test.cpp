@@ -132,8 +132,8 @@ TEST(Polygon, SubtractManyCutsEqualsCuttingEveryPieceInTurn) {
             {f.at(0.2, -1), f.at(1, -1), f.at(1, 1), f.at(0.2, 1)}};
         std::vector<std::vector<Vec3d>> cuts;
         for (int k = 0; k < 300; ++k)
-            cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2, 2.4 * unit(rng) - 1.2,
-                                         0.02 + 0.1 * unit(rng)));
+            cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2,
+                                         2.4 * unit(rng) - 1.2, 0.02 + 0.1 * unit(rng)));
         std::vector<std::vector<Vec3d>> expect = floor;
         for (const auto& cut : cuts) {
             std::vector<std::vector<Vec3d>> rest;

@@ -38,9 +38,8 @@ TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
     const auto dir = temp_dir();
     // Up to 161 objects one light cell; 1000 objects make a floor of
     // 44.7 m × 33.5 m, 4 × 3 cells of about 12 m.
-    for (const auto& [boxes, cells_x, cells_z] :
-         std::vector<std::array<int, 3>>{{0, 1, 1}, {7, 1, 1}, {120, 1, 1}, {161, 1, 1},
-                                         {162, 2, 1}, {1000, 4, 3}}) {
+    for (const auto& [boxes, cells_x, cells_z] : std::vector<std::array<int, 3>>{
+             {0, 1, 1}, {7, 1, 1}, {120, 1, 1}, {161, 1, 1}, {162, 2, 1}, {1000, 4, 3}}) {
         const scenes::RoomParams params{boxes, 5};
         const auto path = dir / ("room" + std::to_string(boxes) + ".obj");
         scenes::write_room(params, path);
@@ -78,7 +77,8 @@ TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
         for (std::uint32_t p = 0; p < scene.primitive_count(); ++p) {
             if (scene.material_of(p).emission.maxCoeff() > 0) {
                 ++emitters;
-                light_area += 0.5 * newell_normal(scene.geometry.polygon_vertices(p)).norm();
+                light_area +=
+                    0.5 * newell_normal(scene.geometry.polygon_vertices(p)).norm();
                 EXPECT_LT(scene.geometry.normal(p, scene.geometry.bounds(p).center()).y(),
                           -0.999f)
                     << "a light faces down";

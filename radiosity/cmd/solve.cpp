@@ -2,7 +2,8 @@
 // [--stats OUT.json] [--image OUT.png|OUT.exr]
 // [--links OUT.links.vtp] [--visibility kd|embree|rope|shaft|hlcts] [--eps E]
 // [--receiver-variation R] [--source-variation S] [--min-area A] [--rays N] [--threads N]
-// [--clustering auto|on|off] [--quiet]`: hierarchical radiosity, written as .vtp, JSON, PNG or OpenEXR.
+// [--clustering auto|on|off] [--quiet]`: hierarchical radiosity, written as .vtp, JSON,
+// PNG or OpenEXR.
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -187,10 +188,11 @@ void add_solve_command(CLI::App& app) {
     sub->add_option("--rays", p.rays, "Visibility segments per link")
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
-    add_enum_option(sub, "--clustering", p.clustering, kClusteringNames,
-                    "Volume clustering: cluster links refined from one root link instead of "
-                    "linking every pair of facing patches (auto: from " +
-                        std::to_string(kClusteringFromPatches) + " patches on)");
+    add_enum_option(
+        sub, "--clustering", p.clustering, kClusteringNames,
+        "Volume clustering: cluster links refined from one root link instead of "
+        "linking every pair of facing patches (auto: from " +
+            std::to_string(kClusteringFromPatches) + " patches on)");
     sub->add_option("--threads", p.threads, "Threads (0: all)")
         ->check(CLI::Range(0, 1024));
     sub->add_option("--resolution", opt->resolution,

@@ -119,9 +119,10 @@ Room build_room(const RoomParams& params) {
     const std::vector<float> xs = ceiling_lines(w), zs = ceiling_lines(d);
     for (std::size_t i = 0; i + 1 < xs.size(); ++i)
         for (std::size_t j = 0; j + 1 < zs.size(); ++j)
-            room.quads.push_back({{Vec3(xs[i], h, zs[j]), Vec3(xs[i + 1], h, zs[j]),
-                                   Vec3(xs[i + 1], h, zs[j + 1]), Vec3(xs[i], h, zs[j + 1])},
-                                  i % 2 == 1 && j % 2 == 1 ? kLight : kWall});  // -y
+            room.quads.push_back(
+                {{Vec3(xs[i], h, zs[j]), Vec3(xs[i + 1], h, zs[j]),
+                  Vec3(xs[i + 1], h, zs[j + 1]), Vec3(xs[i], h, zs[j + 1])},
+                 i % 2 == 1 && j % 2 == 1 ? kLight : kWall});  // -y
 
     // Objects: rejection sampling of non-overlapping footprints.
     std::mt19937 rng(params.seed);
@@ -131,16 +132,19 @@ Room build_room(const RoomParams& params) {
     constexpr float kPlacementCell = 1.5f;
     const int cells_x = static_cast<int>(w / kPlacementCell) + 1;
     const int cells_z = static_cast<int>(d / kPlacementCell) + 1;
-    std::vector<std::vector<Footprint>> placed(static_cast<std::size_t>(cells_x * cells_z));
+    std::vector<std::vector<Footprint>> placed(
+        static_cast<std::size_t>(cells_x * cells_z));
     auto cell_of = [&](float x, float z) {
-        return std::pair{std::clamp(static_cast<int>(x / kPlacementCell), 0, cells_x - 1),
-                         std::clamp(static_cast<int>(z / kPlacementCell), 0, cells_z - 1)};
+        return std::pair{
+            std::clamp(static_cast<int>(x / kPlacementCell), 0, cells_x - 1),
+            std::clamp(static_cast<int>(z / kPlacementCell), 0, cells_z - 1)};
     };
     auto free_place = [&](const Footprint& f) {
         const auto [cx, cz] = cell_of(f.x, f.z);
         for (int gx = std::max(0, cx - 1); gx <= std::min(cells_x - 1, cx + 1); ++gx)
             for (int gz = std::max(0, cz - 1); gz <= std::min(cells_z - 1, cz + 1); ++gz)
-                for (const Footprint& g : placed[static_cast<std::size_t>(gz * cells_x + gx)]) {
+                for (const Footprint& g :
+                     placed[static_cast<std::size_t>(gz * cells_x + gx)]) {
                     const float dx = f.x - g.x, dz = f.z - g.z;
                     if (dx * dx + dz * dz <
                         (f.radius + g.radius + 0.02f) * (f.radius + g.radius + 0.02f))

@@ -264,8 +264,8 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     int thin_axis = 0;
     extent.minCoeff(&thin_axis);
     const int axis_u = (thin_axis + 1) % 3, axis_v = (thin_axis + 2) % 3;
-    const int n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(cuts.size()))),
-                             1, 512);
+    const int n =
+        std::clamp(static_cast<int>(std::sqrt(static_cast<double>(cuts.size()))), 1, 512);
     const auto cell = [&](double x, int axis) {
         const double size = extent[axis];
         const double c = size > 0.0 ? (x - all.min()[axis]) / size * n : 0.0;
@@ -275,9 +275,10 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(n) * n);
     const auto insert = [&](std::size_t id) {
         const Eigen::AlignedBox3d& b = list[id].box;
-        for (int v = cell(b.min()[axis_v], axis_v); v <= cell(b.max()[axis_v], axis_v); ++v)
-            for (int u = cell(b.min()[axis_u], axis_u); u <= cell(b.max()[axis_u], axis_u);
-                 ++u)
+        for (int v = cell(b.min()[axis_v], axis_v); v <= cell(b.max()[axis_v], axis_v);
+             ++v)
+            for (int u = cell(b.min()[axis_u], axis_u);
+                 u <= cell(b.max()[axis_u], axis_u); ++u)
                 grid[static_cast<std::size_t>(v) * n + u].push_back(id);
     };
     for (std::size_t k = 0; k < list.size(); ++k) insert(k);
