@@ -53,10 +53,11 @@ TEST(RoomScene, LoadsWithExpectedCountsAndLight) {
         // Larger rooms may leave out an object that finds no free place.
         const int shelves = boxes / 4, plain = boxes - shelves;
         const int ceiling = (2 * cells_x + 1) * (2 * cells_z + 1);
-        if (boxes <= 120)
+        if (boxes <= 120) {
             EXPECT_EQ(scenes::room_polygon_count(params),
                       5 + ceiling + 5 * plain + 26 * shelves)
                 << boxes << " objects";
+        }
         int ceiling_quads = 0;
         for (std::uint32_t p = 0; p < scene.primitive_count(); ++p) {
             const auto v = scene.geometry.polygon_vertices(p);
