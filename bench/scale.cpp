@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench/discussion.h"
+#include "bench/processes.h"
 
 namespace fs = std::filesystem;
 
@@ -37,27 +38,6 @@ struct Run {
            other = 0, peak_mb = 0, links = 0, cluster_links = 0, rays = 0, leaves = 0,
            escaped = 0;
 };
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-int run(const std::string& command) {
-    const int rc = std::system(command.c_str());
-    if (rc != 0) std::cerr << "command failed (" << rc << "): " << command << "\n";
-    return rc;
-}
-
-std::string cpu_line() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
 
 // "1.23 M", "45.6 k", "789".
 std::string count(double x) {
@@ -183,8 +163,9 @@ int main(int argc, char** argv) {
     fs::path largest_picture;
     for (const int n : boxes) {
         const fs::path scene = work / ("room" + std::to_string(n) + ".obj");
-        if (run(radiosity.string() + " scene room --boxes " + std::to_string(n) +
-                " --seed 1 -o " + scene.string() + " >/dev/null"))
+        if (lcts::bench::run(radiosity.string() + " scene room --boxes " +
+                             std::to_string(n) + " --seed 1 -o " + scene.string() +
+                             " >/dev/null"))
             return 1;
         for (const bool clustering : {true, false}) {
             if (!clustering && n > largest_off) continue;
@@ -200,9 +181,10 @@ int main(int argc, char** argv) {
                     << png << " --clustering " << (clustering ? "on" : "off")
                     << " --threads " << threads << " --quiet >/dev/null";
                 std::cerr << tag << "\n";
-                if (run(cmd.str())) return 1;
+                if (lcts::bench::run(cmd.str())) return 1;
                 fs::remove(work / (tag + ".vtp"));
-                const nlohmann::json j = nlohmann::json::parse(read_file(json));
+                const nlohmann::json j =
+                    nlohmann::json::parse(lcts::bench::read_file(json));
                 Run r;
                 r.boxes = n;
                 r.clustering = clustering;
@@ -234,8 +216,8 @@ int main(int argc, char** argv) {
     std::ostringstream md;
     md << "# Scale: rooms from 10³ to 10⁵ input polygons\n\n"
        << "Written by `bench_scale` (`build/bin/bench_scale" << (quick ? " --quick" : "")
-       << (million ? " --million" : "") << "` from the project root). CPU: " << cpu_line()
-       << ".\n\n"
+       << (million ? " --million" : "")
+       << "` from the project root). CPU: " << lcts::bench::cpu_model() << ".\n\n"
        << "Each row is one `radiosity solve` of `radiosity scene room --boxes N --seed "
           "1` "
           "at the defaults (eps 1e-4, 16 rays, kd oracle) but `--clustering` and "

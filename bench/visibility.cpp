@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "bench/discussion.h"
+#include "bench/processes.h"
 #include "lcts/render/image.h"
 #include "lcts/scene/load.h"
 #include "lcts/util/timer.h"
@@ -51,19 +52,6 @@ struct Run {
     std::size_t elements = 0;
     bool identical = true;
 };
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-int run(const std::string& command) {
-    const int rc = std::system(command.c_str());
-    if (rc != 0) std::cerr << "command failed (" << rc << "): " << command << "\n";
-    return rc;
-}
 
 // The per-link fixed cost of the visibility query, measured in this process on
 // the links of one kd solve (one thread): the time to make a link's sample
@@ -98,14 +86,6 @@ double fixed_cost_us(const std::string& scene_file, double eps, int samples) {
     }
     if (sink == 12345.678) std::cerr << " ";  // keeps the loop
     return 1e6 * best / std::max<double>(1.0, static_cast<double>(queries.size()));
-}
-
-std::string cpu_line() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
 }
 
 }  // namespace
@@ -149,7 +129,7 @@ int main(int argc, char** argv) {
     for (SceneSpec& s : scenes) {
         if (s.generate.empty()) continue;
         s.file = (work / (s.name + ".obj")).string();
-        if (run(radiosity.string() + " scene " + s.generate + " -o " + s.file +
+        if (lcts::bench::run(radiosity.string() + " scene " + s.generate + " -o " + s.file +
                 " 2>/dev/null"))
             return 1;
     }
@@ -177,8 +157,8 @@ int main(int argc, char** argv) {
                     << " --visibility " << o << " --rays " << cfg.first << " --threads "
                     << cfg.second << " --eps " << s.eps << " --quiet";
                 std::cerr << tag << "\n";
-                if (run(cmd.str())) return 1;
-                const nlohmann::json j = nlohmann::json::parse(read_file(json));
+                if (lcts::bench::run(cmd.str())) return 1;
+                const nlohmann::json j = nlohmann::json::parse(lcts::bench::read_file(json));
                 const auto& v = j["visibility"];
                 Run r;
                 r.vis_seconds = j["seconds"]["visibility"];
@@ -193,7 +173,7 @@ int main(int argc, char** argv) {
                 r.boundary_rays = v.value("boundary_rays", 0.0);
                 r.construction_steps = v.value("construction_steps", 0.0);
                 r.state_bytes = v.value("state_bytes", 0.0);
-                const std::string bytes = read_file(vtp);
+                const std::string bytes = lcts::bench::read_file(vtp);
                 if (o == "kd") reference_vtp = bytes;
                 r.identical = bytes == reference_vtp;
                 results[s.name][cfg][o] = r;
@@ -207,7 +187,7 @@ int main(int argc, char** argv) {
     std::ostringstream md;
     md << "# Link visibility: HLCTS against shaft culling, Embree and plain traversal\n\n"
        << "Written by `bench_visibility` (`build/bin/bench_visibility"
-       << (quick ? " --quick" : "") << "` from the project root). CPU: " << cpu_line()
+       << (quick ? " --quick" : "") << "` from the project root). CPU: " << lcts::bench::cpu_model()
        << ".\n\n"
        << "Each row is one whole `radiosity solve` with the given oracle: the same "
           "links and the same sample segments for every oracle (the `.vtp` column "

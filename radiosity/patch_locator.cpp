@@ -37,17 +37,25 @@ PatchLocator::PatchLocator(std::span<const InputPatch> patches, std::size_t prim
         patches[ids[0]].normal.cwiseAbs().maxCoeff(&drop);
         g.axis_u = (drop + 1) % 3;
         g.axis_v = (drop + 2) % 3;
+        // A patch's box in the plane axes: lo_u, hi_u, lo_v, hi_v.
+        auto box_of = [&](const InputPatch& p) {
+            std::array<float, 4> b{lcts::kInfinity, -lcts::kInfinity, lcts::kInfinity,
+                                   -lcts::kInfinity};
+            for (int i = 0; i < p.count; ++i) {
+                const lcts::Vec3& x = p.v[static_cast<std::size_t>(i)];
+                b = {std::min(b[0], x[g.axis_u]), std::max(b[1], x[g.axis_u]),
+                     std::min(b[2], x[g.axis_v]), std::max(b[3], x[g.axis_v])};
+            }
+            return b;
+        };
         float lo_u = lcts::kInfinity, lo_v = lcts::kInfinity;
         float hi_u = -lcts::kInfinity, hi_v = -lcts::kInfinity;
         for (const std::uint32_t k : ids) {
-            const InputPatch& p = patches[k];
-            for (int i = 0; i < p.count; ++i) {
-                const lcts::Vec3& x = p.v[static_cast<std::size_t>(i)];
-                lo_u = std::min(lo_u, x[g.axis_u]);
-                hi_u = std::max(hi_u, x[g.axis_u]);
-                lo_v = std::min(lo_v, x[g.axis_v]);
-                hi_v = std::max(hi_v, x[g.axis_v]);
-            }
+            const std::array<float, 4> b = box_of(patches[k]);
+            lo_u = std::min(lo_u, b[0]);
+            hi_u = std::max(hi_u, b[1]);
+            lo_v = std::min(lo_v, b[2]);
+            hi_v = std::max(hi_v, b[3]);
         }
         const float pad = 1e-4f * std::max(hi_u - lo_u, hi_v - lo_v);
         if (!(pad > 0.0f) || !std::isfinite(pad)) continue;
@@ -74,20 +82,11 @@ PatchLocator::PatchLocator(std::span<const InputPatch> patches, std::size_t prim
         std::vector<std::array<int, 4>> range(ids.size());
         std::vector<std::uint32_t> count(cells + 1, 0);
         for (std::size_t j = 0; j < ids.size(); ++j) {
-            const InputPatch& p = patches[ids[j]];
-            float a_u = lcts::kInfinity, a_v = lcts::kInfinity;
-            float b_u = -lcts::kInfinity, b_v = -lcts::kInfinity;
-            for (int i = 0; i < p.count; ++i) {
-                const lcts::Vec3& x = p.v[static_cast<std::size_t>(i)];
-                a_u = std::min(a_u, x[g.axis_u]);
-                b_u = std::max(b_u, x[g.axis_u]);
-                a_v = std::min(a_v, x[g.axis_v]);
-                b_v = std::max(b_v, x[g.axis_v]);
-            }
-            range[j] = {cell_index(a_u - pad, g.u0, g.inv_du, g.nu),
-                        cell_index(b_u + pad, g.u0, g.inv_du, g.nu),
-                        cell_index(a_v - pad, g.v0, g.inv_dv, g.nv),
-                        cell_index(b_v + pad, g.v0, g.inv_dv, g.nv)};
+            const std::array<float, 4> b = box_of(patches[ids[j]]);
+            range[j] = {cell_index(b[0] - pad, g.u0, g.inv_du, g.nu),
+                        cell_index(b[1] + pad, g.u0, g.inv_du, g.nu),
+                        cell_index(b[2] - pad, g.v0, g.inv_dv, g.nv),
+                        cell_index(b[3] + pad, g.v0, g.inv_dv, g.nv)};
             for (int cv = range[j][2]; cv <= range[j][3]; ++cv)
                 for (int cu = range[j][0]; cu <= range[j][1]; ++cu)
                     ++count[static_cast<std::size_t>(cv * g.nu + cu) + 1];
