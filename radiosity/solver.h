@@ -33,8 +33,9 @@ inline constexpr lcts::NameTable<Clustering, 3> kClusteringNames{{
 }};
 
 /// Patches from which Clustering::Auto clusters: measured on generated rooms
-/// (docs/design-notes.md, "Clustering"), from about 1000 patches clustering
-/// takes two thirds of the time or less at the same escaped power.
+/// (docs/design-notes.md, "Clustering"), clustering took 70 % of the time of
+/// the all-pairs linking at 995 patches and 37 % at 2187, at the same escaped
+/// power within 0.1 point.
 inline constexpr std::size_t kClusteringFromPatches = 1000;
 
 /// Solver settings. Defaults give a good-looking Cornell box in about a second.
