@@ -129,27 +129,11 @@ void panel(std::ostream& svg, double x0, double y0, double w, double h,
 }  // namespace
 
 int main(int argc, char** argv) {
-    fs::path radiosity = "build/bin/radiosity", out_dir = "docs/results",
-             work = "out/bench-scale";
-    bool quick = false, million = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--radiosity" && i + 1 < argc)
-            radiosity = argv[++i];
-        else if (a == "--out" && i + 1 < argc)
-            out_dir = argv[++i];
-        else if (a == "--work" && i + 1 < argc)
-            work = argv[++i];
-        else if (a == "--quick")
-            quick = true;
-        else if (a == "--million")
-            million = true;
-        else {
-            std::cerr << "usage: bench_scale [--radiosity BIN] [--out DIR] [--work DIR] "
-                         "[--quick] [--million]\n";
-            return 2;
-        }
-    }
+    const auto args = lcts::bench::parse_driver_args(
+        argc, argv, "bench_scale", "out/bench-scale", {"quick", "million"});
+    if (!args) return 2;
+    const fs::path &radiosity = args->radiosity, &out_dir = args->out, &work = args->work;
+    const bool quick = args->has("quick"), million = args->has("million");
     fs::create_directories(work);
     fs::create_directories(out_dir);
 

@@ -91,26 +91,11 @@ double fixed_cost_us(const std::string& scene_file, double eps, int samples) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    fs::path radiosity = "build/bin/radiosity", out_dir = "docs/results",
-             work = "out/bench-visibility";
-    bool quick = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--radiosity" && i + 1 < argc)
-            radiosity = argv[++i];
-        else if (a == "--out" && i + 1 < argc)
-            out_dir = argv[++i];
-        else if (a == "--work" && i + 1 < argc)
-            work = argv[++i];
-        else if (a == "--quick")
-            quick = true;
-        else {
-            std::cerr
-                << "usage: bench_visibility [--radiosity BIN] [--out DIR] [--work DIR] "
-                   "[--quick]\n";
-            return 2;
-        }
-    }
+    const auto args =
+        lcts::bench::parse_driver_args(argc, argv, "bench_visibility", "out/bench-visibility", {"quick"});
+    if (!args) return 2;
+    const fs::path &radiosity = args->radiosity, &out_dir = args->out, &work = args->work;
+    const bool quick = args->has("quick");
     fs::create_directories(work);
     fs::create_directories(out_dir);
 
