@@ -4,8 +4,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 
 namespace lcts {
 
@@ -57,6 +59,25 @@ struct Aabb {
         return {lo.cwiseMax(b.lo), hi.cwiseMin(b.hi)};
     }
     bool finite() const { return lo.allFinite() && hi.allFinite(); }
+    /// The distinct corners of a non-empty box, x fastest: 8, or 4, 2 or 1
+    /// when it is flat along one, two or three axes.
+    struct Corners {
+        std::array<Vec3, 8> points;
+        std::size_t count = 0;
+        std::span<const Vec3> view() const { return {points.data(), count}; }
+    };
+    Corners corners() const {
+        Corners out;
+        for (int k = 0; k < 8; ++k) {
+            if (((k & 1) && lo.x() == hi.x()) || ((k & 2) && lo.y() == hi.y()) ||
+                ((k & 4) && lo.z() == hi.z()))
+                continue;
+            out.points[out.count++] =
+                Vec3((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                     (k & 4) ? hi.z() : lo.z());
+        }
+        return out;
+    }
 };
 
 /// The parametric interval where `ray` is inside the closed box `box`, clipped to

@@ -12,7 +12,6 @@ namespace lcts {
 
 namespace {
 
-constexpr int kMaxRays = 32;
 // Relative floating-point margin on top of the traversal tolerance: the hull of
 // the boundary rays' coordinates, widened by this much, contains the computed
 // coordinate of every ray of the shaft (float error is a few ulps, 2^-23).
@@ -74,8 +73,8 @@ class LctsBuilder {
           m_flags(flags),
           m_parent(parent),
           m_n(static_cast<int>(rays.size())) {
-        if (rays.empty() || rays.size() > kMaxRays)
-            throw std::invalid_argument("Lcts::build: need 1 to 32 boundary rays");
+        if (rays.empty() || rays.size() > kMaxBoundaryRays)
+            throw std::invalid_argument("Lcts::build: need 1 to 64 boundary rays");
         if (histories.size() != rays.size())
             throw std::invalid_argument("Lcts::build: one history per boundary ray");
         m_hist.resize(rays.size());
@@ -99,7 +98,7 @@ class LctsBuilder {
     }
 
     Lcts build() {
-        std::array<std::uint32_t, kMaxRays> ptr{};
+        std::array<std::uint32_t, kMaxBoundaryRays> ptr{};
         if (!m_parent) {
             for (int j = 0; j < m_n; ++j)
                 ptr[j] = m_hist[j]->roots.empty() ? kNoRecord : m_hist[j]->roots[0];
@@ -357,7 +356,7 @@ class LctsBuilder {
         }
         const KdNode& nd = m_tree.node(node);
         const TraversalDecision d = rec(0, ptr[0])->decision;
-        std::array<std::uint32_t, kMaxRays> first{}, second{};
+        std::array<std::uint32_t, kMaxBoundaryRays> first{}, second{};
         for (int j = 0; j < m_n; ++j) {
             first[j] = rec(j, ptr[j])->first;
             second[j] = rec(j, ptr[j])->second;

@@ -34,6 +34,8 @@
 namespace lcts {
 
 inline constexpr std::uint32_t kNoEntry = 0xffffffffu;
+/// The most boundary rays an Lcts is built from.
+inline constexpr std::size_t kMaxBoundaryRays = 64;
 
 /// Switches for the improvements of §4.3 (each can be turned off for ablation).
 struct LctsFlags {
@@ -74,8 +76,8 @@ class Lcts {
     /// The root cut: valid for any ray; traversal from it is plain TA_B^rec.
     static Lcts root_cut();
 
-    /// Builds the cut of the shaft spanned by `rays` (1 <= n <= 32 boundary rays,
-    /// histories[i] belonging to rays[i], recorded in RecordMode::ClosestHit or
+    /// Builds the cut of the shaft spanned by `rays` (1 <= n <= kMaxBoundaryRays boundary
+    /// rays, histories[i] belonging to rays[i], recorded in RecordMode::ClosestHit or
     /// FullSegment) — §4.2.2 without a parent, §4.2.3 with one. The sub-shaft must
     /// lie inside the parent's shaft. Histories and parent are borrowed: they must
     /// stay alive while the result is refined further (traversal does not need
