@@ -84,35 +84,50 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         mix_keys(node_key(m_sol, receiver), node_key(m_sol, source)) ^
         0x7c3a1f5e9d2b4c61ull;
     const int n = std::max(1, m_params.rays);
-    double kernel_sum = 0.0, open = 0.0;  // Σ kernel, Σ kernel · unblocked
-    lcts::OracleCounters& counters = m_tally.counters_here();
+    // The segments whose end points face each other, with their kernels.
+    thread_local std::vector<lcts::Ray> segments;
+    thread_local std::vector<lcts::IgnorePrims> ignore;
+    thread_local std::vector<double> kernel;
+    thread_local std::vector<std::uint8_t> blocked;
+    segments.clear();
+    ignore.clear();
+    kernel.clear();
+    double kernel_sum = 0.0;
     for (int k = 0; k < n; ++k) {
         std::uint64_t state = mix_keys(seed, static_cast<std::uint64_t>(k));
         const std::uint32_t pr = pick_patch(receiver, lcts::uniform_float(state));
         const std::uint32_t ps = pick_patch(source, lcts::uniform_float(state));
-        const Element& er = m_sol.elements[pr];
-        const Element& es = m_sol.elements[ps];
-        lcts::VisibilityQuery q;
-        q.receiver = {er.corners(), m_sol.patches[pr].prim, m_sol.patches[pr].twin};
-        q.source = {es.corners(), m_sol.patches[ps].prim, m_sol.patches[ps].twin};
-        q.samples = 1;
-        q.seed = lcts::splitmix64(state);
-        q.want_state = false;
+        const InputPatch& r = m_sol.patches[pr];
+        const InputPatch& s = m_sol.patches[ps];
+        const lcts::LinkPolygon rp{m_sol.elements[pr].corners(), r.prim, r.twin};
+        const lcts::LinkPolygon sp{m_sol.elements[ps].corners(), s.prim, s.twin};
         lcts::Ray segment;
-        lcts::link_segments(q.receiver, q.source, 1, q.seed, {&segment, 1});
+        lcts::link_segments(rp, sp, 1, lcts::splitmix64(state), {&segment, 1});
         const Vec3d d = segment.dir.cast<double>();  // receiver → source
         const double d2 = d.squaredNorm();
         if (!(d2 > 0.0)) continue;
         const double len = std::sqrt(d2);
-        const double cos_r = m_sol.patches[pr].normal.cast<double>().dot(d) / len;
-        const double cos_s = -m_sol.patches[ps].normal.cast<double>().dot(d) / len;
+        const double cos_r = r.normal.cast<double>().dot(d) / len;
+        const double cos_s = -s.normal.cast<double>().dot(d) / len;
         if (!(cos_r > 0.0 && cos_s > 0.0)) continue;
-        const double kernel = cos_r * cos_s / (std::numbers::pi * d2);
-        kernel_sum += kernel;
+        segments.push_back(segment);
+        ignore.emplace_back(r.prim, r.twin, s.prim, s.twin);
+        kernel.push_back(cos_r * cos_s / (std::numbers::pi * d2));
+        kernel_sum += kernel.back();
+    }
+    double open = 0.0;  // Σ kernel · unblocked
+    if (!segments.empty()) {
+        blocked.resize(segments.size());
+        lcts::VolumeQuery q;
+        q.receiver_box = node_box(m_sol, receiver);
+        q.source_box = node_box(m_sol, source);
+        q.segments = segments;
+        q.ignore = ignore;
         const lcts::Stopwatch clock;
-        const lcts::VisibilityAnswer a = m_oracle.query(q, counters);
+        m_oracle.query_volumes(q, blocked, m_tally.counters_here());
         m_tally.add_seconds(clock.seconds());
-        open += kernel * static_cast<double>(a.visibility);
+        for (std::size_t i = 0; i < segments.size(); ++i)
+            if (blocked[i] == 0) open += kernel[i];
     }
     const double area = node_area(m_sol, source);
     link.form_factor = static_cast<float>(area * kernel_sum / n);

@@ -487,5 +487,137 @@ TEST(VisibilityOracles, DegenerateShafts) {
     EXPECT_EQ(c3.rays, 64u);
 }
 
+// Volume queries (cluster links) in small rooms over seeds: each end is one to
+// eight quads and its box theirs; each segment runs from a point of a quad of
+// one end to a point of a quad of the other and ignores those two. Every
+// backend flags the segments as brute force does. Ends of one quad each
+// (flat boxes: 16 corner pairs against 64 segments) build HLCTS cuts and let
+// both shaft-based backends decide without casting.
+TEST(VisibilityOracles, VolumeQueriesAgainstBruteForce) {
+    OracleCounters shaft_counters, hlcts_counters;
+    int blocked_segments = 0, open_segments = 0;
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+        SCOPED_TRACE("room seed " + std::to_string(seed));
+        const auto path = std::filesystem::temp_directory_path() /
+                          ("lcts_oracles_volumes_" + std::to_string(seed) + ".obj");
+        scenes::write_room({8, seed}, path);
+        const Scene scene = load_scene(path);
+        const Geometry& g = scene.geometry;
+        const KdTree tree(g, KdBuildParams::standard());
+        const Oracles o(tree);
+        std::vector<std::uint32_t> quads;
+        for (std::uint32_t p = 0; p < g.size(); ++p)
+            if (g.type(p) == PrimType::Polygon && g.polygon(p).count == 4)
+                quads.push_back(p);
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<float> u(0, 1);
+        for (int trial = 0; trial < 150; ++trial) {
+            const int sizes[] = {1, 1, 3, 8};
+            auto end = [&](std::vector<std::uint32_t>& prims, Aabb& box) {
+                const int k = sizes[rng() % 4];
+                for (int i = 0; i < k; ++i) {
+                    const std::uint32_t p = quads[rng() % quads.size()];
+                    prims.push_back(p);
+                    for (const Vec3& v : g.polygon_vertices(p)) box.extend(v);
+                }
+            };
+            std::vector<std::uint32_t> a, b;
+            VolumeQuery q;
+            end(a, q.receiver_box);
+            end(b, q.source_box);
+            const int counts[] = {4, 16, 64};
+            const int n = counts[rng() % 3];
+            std::vector<Ray> segments;
+            std::vector<IgnorePrims> ignore;
+            for (int i = 0; i < n; ++i) {
+                const std::uint32_t pa = a[rng() % a.size()], pb = b[rng() % b.size()];
+                if (pa == pb) continue;
+                const Vec3 x =
+                    sample_convex_polygon(g.polygon_vertices(pa), u(rng), u(rng));
+                const Vec3 y =
+                    sample_convex_polygon(g.polygon_vertices(pb), u(rng), u(rng));
+                segments.push_back(Ray{x, y - x, 0.0f, 1.0f});
+                ignore.emplace_back(pa, pb);
+            }
+            q.segments = segments;
+            q.ignore = ignore;
+            std::vector<std::uint8_t> expected(segments.size());
+            TraversalCounters tc;
+            for (std::size_t i = 0; i < segments.size(); ++i) {
+                expected[i] = any_hit_brute(g, segments[i], tc, ignore[i]) ? 1 : 0;
+                (expected[i] ? blocked_segments : open_segments) += 1;
+            }
+            OracleCounters c;
+            auto check = [&](const VisibilityOracle& oracle, OracleCounters& counters,
+                             const char* what) {
+                std::vector<std::uint8_t> flags(segments.size(), 2);
+                oracle.query_volumes(q, flags, counters);
+                EXPECT_EQ(flags, expected) << what << ", trial " << trial;
+            };
+            check(o.kd, c, "kd");
+            check(o.rope, c, "rope");
+            check(o.shaft_box, shaft_counters, "box shaft");
+            check(o.shaft_poly, c, "polygon shaft");
+            check(o.hlcts, hlcts_counters, "hlcts");
+            check(o.hlcts_plain, c, "hlcts without improvements");
+        }
+    }
+    EXPECT_GT(blocked_segments, 0);
+    EXPECT_GT(open_segments, 0);
+    EXPECT_GT(hlcts_counters.boundary_rays, 0u);  // cuts were built
+    EXPECT_GT(shaft_counters.construction_steps, 0u);
+}
+
+// A volume query between two facing squares with nothing between them is
+// decided visible without casting by the shaft backend (the squares are
+// ignored by every segment), and with a wall across the shaft blocked; kd
+// casts every segment. The same flags from kd, shaft and hlcts.
+TEST(VisibilityOracles, VolumeQueriesDecidedWithoutRays) {
+    const Quad floor{Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(1, 0, 0)};    // +y
+    const Quad ceiling{Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(0, 1, 1)};  // -y
+    const Quad wall{Vec3(-1, 0.5f, -1), Vec3(-1, 0.5f, 2), Vec3(2, 0.5f, 2),
+                    Vec3(2, 0.5f, -1)};
+    for (const bool walled : {false, true}) {
+        SCOPED_TRACE(walled ? "a wall between" : "nothing between");
+        Geometry g;
+        const std::uint32_t fp = g.add_polygon(floor), cp = g.add_polygon(ceiling);
+        // Clutter on both sides of the shaft, so the tree has cells to walk.
+        for (int i = 0; i < 8; ++i) {
+            const float x = static_cast<float>(i < 4 ? i - 7 : i);
+            g.add_triangle(Vec3(x, -1, -1), Vec3(x + 0.5f, -1, 2), Vec3(x, 2, 2));
+        }
+        if (walled) g.add_polygon(wall);
+        const KdTree tree(g, KdBuildParams::standard());
+        const Oracles o(tree);
+        VolumeQuery q;
+        for (const Vec3& v : floor) q.receiver_box.extend(v);
+        for (const Vec3& v : ceiling) q.source_box.extend(v);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> u(0, 1);
+        std::vector<Ray> segments;
+        for (int i = 0; i < 64; ++i) {
+            const Vec3 x = sample_convex_polygon(floor, u(rng), u(rng));
+            const Vec3 y = sample_convex_polygon(ceiling, u(rng), u(rng));
+            segments.push_back(Ray{x, y - x, 0.0f, 1.0f});
+        }
+        const std::vector<IgnorePrims> ignore(segments.size(), IgnorePrims(fp, cp));
+        q.segments = segments;
+        q.ignore = ignore;
+        const std::vector<std::uint8_t> expected(segments.size(), walled ? 1 : 0);
+        auto flags_of = [&](const VisibilityOracle& oracle, OracleCounters& c) {
+            std::vector<std::uint8_t> flags(segments.size(), 2);
+            oracle.query_volumes(q, flags, c);
+            return flags;
+        };
+        OracleCounters kd, shaft, hlcts;
+        EXPECT_EQ(flags_of(o.kd, kd), expected);
+        EXPECT_EQ(flags_of(o.shaft_box, shaft), expected);
+        EXPECT_EQ(flags_of(o.hlcts, hlcts), expected);
+        EXPECT_EQ(kd.rays, 64u);
+        EXPECT_EQ(shaft.links_without_rays, 1u);
+        EXPECT_EQ(shaft.rays, 0u);
+    }
+}
+
 }  // namespace
 }  // namespace lcts

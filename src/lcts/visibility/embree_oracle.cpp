@@ -20,4 +20,12 @@ VisibilityAnswer EmbreeOracle::query(const VisibilityQuery& q,
     return {weighted_visibility(s.weight, s.blocked), nullptr};
 }
 
+void EmbreeOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
+                                 OracleCounters& counters) const {
+    ++counters.links;
+    m_scene->occluded(q.segments, blocked.first(q.segments.size()), EmbreePath::Packet16,
+                      /*coherent=*/false, q.ignore);
+    counters.rays += q.segments.size();
+}
+
 }  // namespace lcts

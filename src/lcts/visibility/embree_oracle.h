@@ -20,6 +20,9 @@ class EmbreeOracle final : public VisibilityOracle {
     /// Embree reports no traversal steps or intersection counts (left 0).
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
+    /// The segments in packets of 16, each with its own ignore list.
+    void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
+                       OracleCounters& counters) const override;
 
   private:
     std::unique_ptr<EmbreeScene> m_scene;

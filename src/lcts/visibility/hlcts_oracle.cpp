@@ -7,9 +7,6 @@
 namespace lcts {
 namespace {
 
-// Lcts::build takes at most this many boundary rays.
-constexpr std::size_t kMaxBoundaryRays = 32;
-
 // Index of `p` among `corners` (exact equality: a child element shares the
 // very same float corner with its parent), or -1.
 int corner_index(const std::vector<Vec3>& corners, const Vec3& p) {
@@ -60,9 +57,16 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(const LinkPolygon& receiver
                                                      const LinkPolygon& source,
                                                      const HlctsState* parent,
                                                      OracleCounters& counters) const {
+    return build(receiver.vertices, source.vertices, parent, counters);
+}
+
+std::shared_ptr<const HlctsState> HlctsOracle::build(std::span<const Vec3> receiver,
+                                                     std::span<const Vec3> source,
+                                                     const HlctsState* parent,
+                                                     OracleCounters& counters) const {
     auto state = std::make_shared<HlctsState>();
-    state->receiver.assign(receiver.vertices.begin(), receiver.vertices.end());
-    state->source.assign(source.vertices.begin(), source.vertices.end());
+    state->receiver.assign(receiver.begin(), receiver.end());
+    state->source.assign(source.begin(), source.end());
     const std::size_t n = state->receiver.size() * state->source.size();
     if (n > kMaxBoundaryRays) {
         state->cut = Lcts::root_cut();  // plain TA_B^rec for such links
@@ -138,6 +142,36 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
             return any_hit_lcts(*m_tree, ray, state->cut, tc, ignore);
         });
     return answer;
+}
+
+void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
+                                OracleCounters& counters) const {
+    const Aabb::Corners r = q.receiver_box.corners(), s = q.source_box.corners();
+    // A cut costs a full traversal per boundary segment and has no children
+    // to serve: built only where it needs fewer traversals than it saves.
+    if (r.count * s.count >= q.segments.size()) {
+        cast_volume_segments(
+            q, blocked, counters,
+            [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+                return any_hit(*m_tree, ray, tc, ignore);
+            });
+        return;
+    }
+    const std::shared_ptr<const HlctsState> state =
+        build(r.view(), s.view(), nullptr, counters);
+    counters.state_entries += state->cut.size();
+    counters.state_bytes += state->bytes();
+    if (cut_holds_only(state->cut, ignored_by_all(q))) {
+        ++counters.links;
+        ++counters.links_without_rays;
+        std::fill_n(blocked.begin(), q.segments.size(), std::uint8_t{0});
+        return;
+    }
+    cast_volume_segments(
+        q, blocked, counters,
+        [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+            return any_hit_lcts(*m_tree, ray, state->cut, tc, ignore);
+        });
 }
 
 std::optional<OracleDetail> HlctsOracle::describe(const OracleState* state) const {

@@ -32,7 +32,7 @@ struct ChildSegment {
 /// this link may still be refined.
 struct HlctsState final : OracleState, std::enable_shared_from_this<HlctsState> {
     std::shared_ptr<const HlctsState> parent;
-    std::vector<Vec3> receiver, source;  ///< the link's polygon corners
+    std::vector<Vec3> receiver, source;  ///< the link's polygon (or box) corners
     std::vector<Ray> rays;               ///< boundary segments, receiver-major
     std::vector<std::unique_ptr<TraversalTree>> traced;  ///< histories from the root
     Lcts cut;
@@ -62,6 +62,14 @@ class HlctsOracle final : public VisibilityOracle {
     /// sample segment traverses from the cut.
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
+    /// The cut of the shaft spanned by the segments between the two boxes'
+    /// corners, built when they are fewer than the query's segments (and at
+    /// most kMaxBoundaryRays); a cut whose cells hold nothing but primitives
+    /// every segment ignores means no segment is blocked, otherwise each segment
+    /// traverses from the cut. With as many corner pairs as segments or more, each
+    /// segment is traced from the root.
+    void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
+                       OracleCounters& counters) const override;
     /// The cut's entries as cells, in cut order.
     std::optional<OracleDetail> describe(const OracleState* state) const override;
 
@@ -72,6 +80,12 @@ class HlctsOracle final : public VisibilityOracle {
                                             OracleCounters& counters) const;
 
   private:
+    /// The HLCTS of the shaft between two corner sets (convex polygons' vertices
+    /// or boxes' corners): every corner of one to every corner of the other.
+    std::shared_ptr<const HlctsState> build(std::span<const Vec3> receiver,
+                                            std::span<const Vec3> source,
+                                            const HlctsState* parent,
+                                            OracleCounters& counters) const;
     /// True when every cell of the cut is a leaf holding only `ignored`
     /// primitives (or none): no segment can be blocked.
     bool cut_holds_only(const Lcts& cut, const IgnorePrims& ignored) const;

@@ -13,6 +13,12 @@ KdOracle::KdOracle(const Geometry& geometry)
     : m_owned(std::make_unique<KdTree>(geometry, KdBuildParams::standard())),
       m_tree(m_owned.get()) {}
 
+bool KdOracle::occluded(const Ray& ray, const IgnorePrims& ignore,
+                        TraversalCounters& tc) const {
+    return m_traversal == KdTraversal::Ropes ? any_hit_rope(*m_tree, ray, tc, ignore)
+                                             : any_hit(*m_tree, ray, tc, ignore);
+}
+
 VisibilityAnswer KdOracle::query(const VisibilityQuery& q,
                                  OracleCounters& counters) const {
     ++counters.links;
@@ -23,11 +29,18 @@ VisibilityAnswer KdOracle::query(const VisibilityQuery& q,
     return {cast_link_segments(
                 q, counters,
                 [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
-                    return m_traversal == KdTraversal::Ropes
-                               ? any_hit_rope(*m_tree, ray, tc, ignore)
-                               : any_hit(*m_tree, ray, tc, ignore);
+                    return occluded(ray, ignore, tc);
                 }),
             nullptr};
+}
+
+void KdOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
+                             OracleCounters& counters) const {
+    cast_volume_segments(
+        q, blocked, counters,
+        [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+            return occluded(ray, ignore, tc);
+        });
 }
 
 }  // namespace lcts

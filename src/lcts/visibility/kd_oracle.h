@@ -28,8 +28,14 @@ class KdOracle final : public VisibilityOracle {
     /// Casts query.samples segments; keeps no per-link state.
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
+    /// One any-hit traversal per segment.
+    void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
+                       OracleCounters& counters) const override;
 
   private:
+    // One segment's any-hit by this oracle's traversal.
+    bool occluded(const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) const;
+
     std::unique_ptr<KdTree> m_owned;
     const KdTree* m_tree;
     KdTraversal m_traversal = KdTraversal::Hierarchical;

@@ -153,6 +153,16 @@ float weighted_visibility(std::span<const double> weight,
     return static_cast<float>(unblocked) / static_cast<float>(weight.size());
 }
 
+IgnorePrims ignored_by_all(const VolumeQuery& q) {
+    if (q.ignore.empty()) return {};
+    std::array<std::uint32_t, 4> ids = q.ignore[0].ids();
+    for (std::uint32_t& id : ids)
+        if (!std::all_of(q.ignore.begin(), q.ignore.end(),
+                         [&](const IgnorePrims& i) { return i.contains(id); }))
+            id = kNoPrimitive;
+    return {ids[0], ids[1], ids[2], ids[3]};
+}
+
 LinkSamples link_samples(const VisibilityQuery& q) {
     thread_local std::vector<Ray> segments;
     thread_local std::vector<double> weight;

@@ -91,6 +91,21 @@ struct VisibilityAnswer {
     OracleStatePtr state;
 };
 
+/// A visibility query between two volumes (the ends of a cluster link): the
+/// caller's own segments, each with the primitives its end points lie on.
+/// Every segment runs from a point of `receiver_box` (t = 0) to a point of
+/// `source_box` (t = 1), so all lie in the convex hull of the two boxes: the
+/// shaft the shaft and hlcts backends build for them.
+struct VolumeQuery {
+    Aabb receiver_box, source_box;
+    std::span<const Ray> segments;
+    std::span<const IgnorePrims> ignore;  ///< one per segment
+};
+
+/// The primitives every segment of `query` ignores (at most four: those of
+/// its first segment that all the others ignore too).
+IgnorePrims ignored_by_all(const VolumeQuery& query);
+
 /// Work counters, summed by the caller (integers, so order-independent).
 struct OracleCounters {
     std::uint64_t links = 0;               ///< queries answered
@@ -165,6 +180,12 @@ class VisibilityOracle {
     virtual VisibilityMethod method() const = 0;
     virtual VisibilityAnswer query(const VisibilityQuery& query,
                                    OracleCounters& counters) const = 0;
+    /// Sets blocked[i] (blocked.size() >= query.segments.size()) to 1 when a
+    /// primitive not in query.ignore[i] meets segment i, else to 0; counts one
+    /// link and its segments. For the same segments every kd-based backend
+    /// sets the same flags.
+    virtual void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
+                               OracleCounters& counters) const = 0;
     /// The detail behind `state`, a state this oracle returned; nullopt for
     /// backends without per-link state and for a null or foreign state.
     virtual std::optional<OracleDetail> describe(const OracleState* state) const {
@@ -252,6 +273,22 @@ float cast_link_segments(const VisibilityQuery& q, OracleCounters& counters,
     counters.traversal_steps += tc.steps;
     counters.intersections += tc.intersections;
     return weighted_visibility(s.weight, s.blocked);
+}
+
+/// The volume query's segments cast one `occluded(ray, ignore, counters)` call
+/// each, flags into `blocked`; adds one link, the rays, traversal steps and
+/// intersection tests to `counters`. The volume counterpart of
+/// cast_link_segments.
+template <class Occluded>
+void cast_volume_segments(const VolumeQuery& q, std::span<std::uint8_t> blocked,
+                          OracleCounters& counters, Occluded&& occluded) {
+    TraversalCounters tc;
+    for (std::size_t i = 0; i < q.segments.size(); ++i)
+        blocked[i] = occluded(q.segments[i], q.ignore[i], tc) ? 1 : 0;
+    ++counters.links;
+    counters.rays += q.segments.size();
+    counters.traversal_steps += tc.steps;
+    counters.intersections += tc.intersections;
 }
 
 /// SplitMix64 step: a well-mixed 64-bit value from `state`, which advances.

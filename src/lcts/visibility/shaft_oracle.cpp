@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "lcts/geometry/polygon.h"
 #include "lcts/geometry/primitives.h"
@@ -81,6 +82,12 @@ Scratch& scratch() {
     return s;
 }
 
+// Kd cells a volume query's shaft walk may classify per segment before it
+// gives up for tracing: a third of the cells one segment's traversal visits
+// in the 10⁵-polygon room, where 16 cells a segment gave the least time of
+// 16 and 48 (docs/results/scale.md).
+constexpr std::uint64_t kWalkStepsPerSegment = 16;
+
 }  // namespace
 
 ShaftOracle::ShaftOracle(const KdTree& tree, ShaftKind kind)
@@ -104,76 +111,94 @@ ShaftCandidates ShaftOracle::candidates(const LinkPolygon& receiver,
 
 void ShaftOracle::collect(const LinkPolygon& receiver, const LinkPolygon& source,
                           const ShaftCandidates* parent, OracleCounters& counters) const {
-    const Geometry& g = m_tree->geometry();
     Scratch& s = scratch();
-    Shaft& shaft = s.shaft;
     if (m_kind == ShaftKind::Polygon) {
-        polygon_shaft_into(receiver.vertices, source.vertices, m_margin, shaft);
+        polygon_shaft_into(receiver.vertices, source.vertices, m_margin, s.shaft);
     } else {
         Aabb a, b;
         for (const Vec3& v : receiver.vertices) a.extend(v);
         for (const Vec3& v : source.vertices) b.extend(v);
-        shaft = box_shaft(a, b, m_margin);
+        s.shaft = box_shaft(a, b, m_margin);
     }
+    gather(parent, counters, std::numeric_limits<std::uint64_t>::max());
+    sort_candidates(receiver.vertices, source.vertices,
+                    IgnorePrims(receiver.prim, receiver.twin, source.prim, source.twin));
+}
 
-    // Gather every primitive whose bounds are not outside the shaft: from the
+bool ShaftOracle::gather(const ShaftCandidates* parent, OracleCounters& counters,
+                         std::uint64_t budget) const {
+    // Every primitive whose bounds are not outside the shaft: from the
     // parent's lists, or by one walk of the kd-tree classifying its cells,
     // each primitive taken once (the walk's stamp marks it).
+    const Geometry& g = m_tree->geometry();
+    Scratch& s = scratch();
+    const Shaft& shaft = s.shaft;
     std::vector<std::uint32_t>& gathered = s.gathered;
     gathered.clear();
     if (parent != nullptr) {
         gathered = parent->blockers;
         gathered.insert(gathered.end(), parent->boundary.begin(), parent->boundary.end());
-    } else {
-        if (s.stamp.size() < g.size()) s.stamp.resize(g.size(), 0);
-        if (++s.walk == 0) {  // wrapped: forget every stamp
-            std::fill(s.stamp.begin(), s.stamp.end(), 0);
-            s.walk = 1;
-        }
-        s.stack.clear();
-        s.stack.push_back({KdTree::root(), m_tree->bounds(), false});
-        while (!s.stack.empty()) {
-            const WalkItem item = s.stack.back();
-            s.stack.pop_back();
-            ++counters.construction_steps;
-            const KdNode& node = m_tree->node(item.node);
-            bool inside = item.inside;
-            if (!inside) {
-                const ShaftSide side = shaft.classify(item.cell);
-                if (side == ShaftSide::Outside) continue;
-                inside = side == ShaftSide::Inside;
-            }
-            if (node.is_leaf()) {
-                for (std::uint32_t p : m_tree->leaf_prims(item.node)) {
-                    if (s.stamp[p] == s.walk) continue;
-                    s.stamp[p] = s.walk;
-                    gathered.push_back(p);
-                }
-                continue;
-            }
-            Aabb left = item.cell, right = item.cell;
-            left.hi[node.axis()] = node.split();
-            right.lo[node.axis()] = node.split();
-            s.stack.push_back({node.right_child(), right, inside});
-            s.stack.push_back({item.node + 1, left, inside});
-        }
+        return true;
     }
+    if (s.stamp.size() < g.size()) s.stamp.resize(g.size(), 0);
+    if (++s.walk == 0) {  // wrapped: forget every stamp
+        std::fill(s.stamp.begin(), s.stamp.end(), 0);
+        s.walk = 1;
+    }
+    s.stack.clear();
+    s.stack.push_back({KdTree::root(), m_tree->bounds(), false});
+    std::uint64_t steps = 0;
+    while (!s.stack.empty()) {
+        if (++steps > budget) {
+            counters.construction_steps += budget;
+            return false;
+        }
+        const WalkItem item = s.stack.back();
+        s.stack.pop_back();
+        const KdNode& node = m_tree->node(item.node);
+        bool inside = item.inside;
+        if (!inside) {
+            const ShaftSide side = shaft.classify(item.cell);
+            if (side == ShaftSide::Outside) continue;
+            inside = side == ShaftSide::Inside;
+        }
+        if (node.is_leaf()) {
+            for (std::uint32_t p : m_tree->leaf_prims(item.node)) {
+                if (s.stamp[p] == s.walk) continue;
+                s.stamp[p] = s.walk;
+                gathered.push_back(p);
+            }
+            continue;
+        }
+        Aabb left = item.cell, right = item.cell;
+        left.hi[node.axis()] = node.split();
+        right.lo[node.axis()] = node.split();
+        s.stack.push_back({node.right_child(), right, inside});
+        s.stack.push_back({item.node + 1, left, inside});
+    }
+    counters.construction_steps += steps - 1;
+    return true;
+}
 
+void ShaftOracle::sort_candidates(std::span<const Vec3> a, std::span<const Vec3> b,
+                                  const IgnorePrims& skip) const {
+    const Geometry& g = m_tree->geometry();
+    Scratch& s = scratch();
     ShaftCandidates& out = s.lists;
     out.blockers.clear();
     out.boundary.clear();
-    for (std::uint32_t p : gathered) {
-        if (receiver.lies_on(p) || source.lies_on(p)) continue;
-        if (shaft.classify(g.bounds(p)) == ShaftSide::Outside) continue;
-        // A planar primitive whose plane has both polygons on one side can be
-        // met only at a segment's end point: a boundary candidate.
+    for (std::uint32_t p : s.gathered) {
+        if (skip.contains(p)) continue;
+        if (s.shaft.classify(g.bounds(p)) == ShaftSide::Outside) continue;
+        // A planar primitive whose plane has both ends on one side can be met
+        // only at a segment's end point: a boundary candidate.
         Plane plane;
         if (primitive_plane(g, p, plane)) {
-            double rlo, rhi, slo, shi;
-            distance_range(receiver.vertices, plane, rlo, rhi);
-            distance_range(source.vertices, plane, slo, shi);
-            const bool above = std::min(rlo, slo) >= -m_margin;
-            const bool below = std::max(rhi, shi) <= m_margin;
+            double alo, ahi, blo, bhi;
+            distance_range(a, plane, alo, ahi);
+            distance_range(b, plane, blo, bhi);
+            const bool above = std::min(alo, blo) >= -m_margin;
+            const bool below = std::max(ahi, bhi) <= m_margin;
             if (above || below) {
                 out.boundary.push_back(p);
                 continue;
@@ -183,12 +208,13 @@ void ShaftOracle::collect(const LinkPolygon& receiver, const LinkPolygon& source
     }
 }
 
-bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& receiver,
-                                     const LinkPolygon& source) const {
-    // A convex planar primitive that separates the two polygons by more than
-    // the margin and contains, with the margin, the crossing of every boundary
-    // segment with its plane contains the crossing of every segment between
-    // the polygons (those crossings are the convex hull of the boundary ones).
+bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> a,
+                                     std::span<const Vec3> b) const {
+    // A convex planar primitive that separates the two ends by more than the
+    // margin and contains, with the margin, the crossing of every boundary
+    // segment (corner of one end to corner of the other) with its plane
+    // contains the crossing of every segment between the ends (those crossings
+    // are the convex hull of the boundary ones).
     const Geometry& g = m_tree->geometry();
     Plane plane;
     if (!primitive_plane(g, prim, plane)) return false;
@@ -207,8 +233,8 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& rece
         for (const Vec3& v : verts) corners.push_back(v.cast<double>());
     }
     double rlo, rhi, slo, shi;
-    distance_range(receiver.vertices, plane, rlo, rhi);
-    distance_range(source.vertices, plane, slo, shi);
+    distance_range(a, plane, rlo, rhi);
+    distance_range(b, plane, slo, shi);
     const bool separates =
         (rlo > m_margin && shi < -m_margin) || (slo > m_margin && rhi < -m_margin);
     if (!separates) return false;
@@ -228,8 +254,8 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& rece
         if (m.dot(centroid - a) < 0.0) m = -m;
         edges.emplace_back(m, m.dot(a));
     }
-    for (const Vec3& r : receiver.vertices) {
-        for (const Vec3& s : source.vertices) {
+    for (const Vec3& r : a) {
+        for (const Vec3& s : b) {
             const Vec3d p = r.cast<double>(), q = s.cast<double>();
             const double sp = plane.distance(p), sq = plane.distance(q);
             const Vec3d x = p + (sp / (sp - sq)) * (q - p);
@@ -249,13 +275,103 @@ bool ShaftOracle::corners_all_blocked(std::uint32_t prim,
     return true;
 }
 
+bool ShaftOracle::spanned(std::span<const Vec3> a, std::span<const Vec3> b) const {
+    // A convex blocker spanning the whole shaft: its corner segments are all
+    // blocked by it (a cheap packet test) and the exact test confirms it.
+    Scratch& s = scratch();
+    if (s.lists.blockers.empty()) return false;
+    std::vector<Ray>& corner = s.corner_segments;
+    corner.clear();
+    for (const Vec3& r : a)
+        for (const Vec3& v : b) corner.push_back(Ray{r, v - r, 0.0f, 1.0f});
+    s.corner_packets.resize((corner.size() + SegmentPacket::kWidth - 1) /
+                            SegmentPacket::kWidth);
+    for (std::size_t k = 0; k < s.corner_packets.size(); ++k)
+        s.corner_packets[k].load(
+            std::span<const Ray>(corner).subspan(k * SegmentPacket::kWidth));
+    for (std::uint32_t p : s.lists.blockers)
+        if (corners_all_blocked(p, s.corner_packets) && blocks_whole_shaft(p, a, b))
+            return true;
+    return false;
+}
+
+void ShaftOracle::near_boundary(std::span<const Vec3> a, std::span<const Vec3> b) const {
+    const Geometry& g = m_tree->geometry();
+    Scratch& s = scratch();
+    s.boundary.clear();
+    for (std::uint32_t p : s.lists.boundary) {
+        BoundaryPlane bp{p, {}};
+        primitive_plane(g, p, bp.plane);
+        double alo, ahi, blo, bhi;
+        distance_range(a, bp.plane, alo, ahi);
+        distance_range(b, bp.plane, blo, bhi);
+        // Orient the plane so both ends lie on its positive side.
+        double nearest = std::min(alo, blo);
+        if (nearest < -m_margin) {
+            bp.plane = {-bp.plane.n, -bp.plane.d};
+            nearest = std::min(-ahi, -bhi);
+        }
+        // No end point comes within the margin of the plane: never met.
+        if (nearest > m_margin) continue;
+        s.boundary.push_back(bp);
+    }
+}
+
+void ShaftOracle::test_segments(std::span<const Ray> segments,
+                                std::span<const IgnorePrims> ignore,
+                                std::span<std::uint8_t> blocked,
+                                OracleCounters& counters) const {
+    // Eight at a time: each candidate is tested against the lanes not yet
+    // blocked (and not ignoring it), in the order a per-segment loop would
+    // test them.
+    const Geometry& g = m_tree->geometry();
+    const Scratch& s = scratch();
+    // The lanes of the packet at `first` whose segment ignores `p`.
+    auto ignoring = [&](std::size_t first, int count, std::uint32_t p) {
+        std::uint32_t lanes = 0;
+        if (ignore.empty()) return lanes;
+        for (int i = 0; i < count; ++i)
+            if (ignore[first + static_cast<std::size_t>(i)].contains(p)) lanes |= 1u << i;
+        return lanes;
+    };
+    for (std::size_t first = 0; first < segments.size(); first += SegmentPacket::kWidth) {
+        SegmentPacket packet;
+        packet.load(segments.subspan(first));
+        std::uint32_t open = packet.lanes();
+        for (std::uint32_t p : s.lists.blockers) {
+            const std::uint32_t active = open & ~ignoring(first, packet.count, p);
+            counters.intersections += static_cast<std::uint64_t>(std::popcount(active));
+            open &= ~packet_hits(g, p, packet, active);
+            if (open == 0) break;
+        }
+        for (const BoundaryPlane& bp : s.boundary) {
+            if (open == 0) break;
+            // Only segments with an end point within the margin of the plane.
+            std::uint32_t near = 0;
+            for (int i = 0; i < packet.count; ++i) {
+                if ((open >> i & 1u) == 0) continue;
+                const Ray& ray = segments[first + static_cast<std::size_t>(i)];
+                const Vec3d a = ray.org.cast<double>(), b = ray.at(1.0f).cast<double>();
+                if (bp.plane.distance(a) <= m_margin || bp.plane.distance(b) <= m_margin)
+                    near |= 1u << i;
+            }
+            near &= ~ignoring(first, packet.count, bp.prim);
+            if (near == 0) continue;
+            counters.intersections += static_cast<std::uint64_t>(std::popcount(near));
+            open &= ~packet_hits(g, bp.prim, packet, near);
+        }
+        for (int i = 0; i < packet.count; ++i)
+            blocked[first + static_cast<std::size_t>(i)] = (open >> i & 1u) ? 0 : 1;
+    }
+    counters.rays += segments.size();
+}
+
 VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
                                     OracleCounters& counters) const {
     ++counters.links;
     const auto* parent = dynamic_cast<const ShaftCandidates*>(q.parent);
     collect(q.receiver, q.source, parent, counters);
-    Scratch& s = scratch();
-    const ShaftCandidates& lists = s.lists;
+    const ShaftCandidates& lists = scratch().lists;
     const std::size_t candidates = lists.blockers.size() + lists.boundary.size();
     counters.state_entries += candidates;
     counters.state_bytes += sizeof(ShaftCandidates) + candidates * sizeof(std::uint32_t);
@@ -265,89 +381,56 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
         ++counters.links_without_rays;
         return answer;
     }
-    // A convex blocker spanning the whole shaft: its corner segments are all
-    // blocked by it (a cheap packet test) and the exact test confirms it.
-    if (!lists.blockers.empty()) {
-        std::vector<Ray>& corner = s.corner_segments;
-        corner.clear();
-        for (const Vec3& r : q.receiver.vertices)
-            for (const Vec3& v : q.source.vertices)
-                corner.push_back(Ray{r, v - r, 0.0f, 1.0f});
-        s.corner_packets.resize((corner.size() + SegmentPacket::kWidth - 1) /
-                                SegmentPacket::kWidth);
-        for (std::size_t k = 0; k < s.corner_packets.size(); ++k)
-            s.corner_packets[k].load(
-                std::span<const Ray>(corner).subspan(k * SegmentPacket::kWidth));
+    if (spanned(q.receiver.vertices, q.source.vertices)) {
+        ++counters.links_without_rays;
+        answer.visibility = 0.0f;
+        return answer;
     }
-    for (std::uint32_t p : lists.blockers) {
-        if (corners_all_blocked(p, s.corner_packets) &&
-            blocks_whole_shaft(p, q.receiver, q.source)) {
-            ++counters.links_without_rays;
-            answer.visibility = 0.0f;
-            return answer;
-        }
-    }
-
-    const Geometry& g = m_tree->geometry();
-    std::vector<BoundaryPlane>& boundary = s.boundary;
-    boundary.clear();
-    for (std::uint32_t p : lists.boundary) {
-        BoundaryPlane b{p, {}};
-        primitive_plane(g, p, b.plane);
-        double rlo, rhi, slo, shi;
-        distance_range(q.receiver.vertices, b.plane, rlo, rhi);
-        distance_range(q.source.vertices, b.plane, slo, shi);
-        // Orient the plane so both polygons lie on its positive side.
-        double nearest = std::min(rlo, slo);
-        if (nearest < -m_margin) {
-            b.plane = {-b.plane.n, -b.plane.d};
-            nearest = std::min(-rhi, -shi);
-        }
-        // No end point comes within the margin of the plane: never met.
-        if (nearest > m_margin) continue;
-        boundary.push_back(b);
-    }
+    near_boundary(q.receiver.vertices, q.source.vertices);
     // No candidate can meet a segment: fully visible without casting.
-    if (lists.blockers.empty() && boundary.empty()) {
+    if (lists.blockers.empty() && scratch().boundary.empty()) {
         ++counters.links_without_rays;
         return answer;
     }
-
-    // The samples, eight at a time: each candidate is tested against the
-    // lanes not yet blocked, in the order a per-segment loop would test them.
     const LinkSamples samples = link_samples(q);
-    const std::size_t n = samples.segments.size();
-    for (std::size_t first = 0; first < n; first += SegmentPacket::kWidth) {
-        SegmentPacket packet;
-        packet.load(samples.segments.subspan(first));
-        std::uint32_t open = packet.lanes();
-        for (std::uint32_t p : lists.blockers) {
-            counters.intersections += static_cast<std::uint64_t>(std::popcount(open));
-            open &= ~packet_hits(g, p, packet, open);
-            if (open == 0) break;
-        }
-        for (const BoundaryPlane& bp : boundary) {
-            if (open == 0) break;
-            // Only segments with an end point within the margin of the plane.
-            std::uint32_t near = 0;
-            for (int i = 0; i < packet.count; ++i) {
-                if ((open >> i & 1u) == 0) continue;
-                const Ray& ray = samples.segments[first + static_cast<std::size_t>(i)];
-                const Vec3d a = ray.org.cast<double>(), b = ray.at(1.0f).cast<double>();
-                if (bp.plane.distance(a) <= m_margin || bp.plane.distance(b) <= m_margin)
-                    near |= 1u << i;
-            }
-            if (near == 0) continue;
-            counters.intersections += static_cast<std::uint64_t>(std::popcount(near));
-            open &= ~packet_hits(g, bp.prim, packet, near);
-        }
-        for (int i = 0; i < packet.count; ++i)
-            samples.blocked[first + static_cast<std::size_t>(i)] =
-                (open >> i & 1u) ? 0 : 1;
-    }
-    counters.rays += static_cast<std::uint64_t>(q.samples);
+    test_segments(samples.segments, {}, samples.blocked, counters);
     answer.visibility = weighted_visibility(samples.weight, samples.blocked);
     return answer;
+}
+
+void ShaftOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
+                                OracleCounters& counters) const {
+    ++counters.links;
+    Scratch& s = scratch();
+    s.shaft = box_shaft(q.receiver_box, q.source_box, m_margin);
+    // The walk may take what tracing the segments would take; beyond that
+    // (a shaft across much of the scene) each segment is traced instead.
+    const std::uint64_t budget = kWalkStepsPerSegment * q.segments.size();
+    if (!gather(nullptr, counters, budget)) {
+        TraversalCounters tc;
+        for (std::size_t i = 0; i < q.segments.size(); ++i)
+            blocked[i] = any_hit(*m_tree, q.segments[i], tc, q.ignore[i]) ? 1 : 0;
+        counters.rays += q.segments.size();
+        counters.traversal_steps += tc.steps;
+        counters.intersections += tc.intersections;
+        return;
+    }
+    const Aabb::Corners a = q.receiver_box.corners(), b = q.source_box.corners();
+    sort_candidates(a.view(), b.view(), ignored_by_all(q));
+    counters.state_entries += s.lists.blockers.size() + s.lists.boundary.size();
+    const std::span<std::uint8_t> flags = blocked.first(q.segments.size());
+    if (spanned(a.view(), b.view())) {
+        ++counters.links_without_rays;
+        std::fill(flags.begin(), flags.end(), std::uint8_t{1});
+        return;
+    }
+    near_boundary(a.view(), b.view());
+    if (s.lists.blockers.empty() && s.boundary.empty()) {
+        ++counters.links_without_rays;
+        std::fill(flags.begin(), flags.end(), std::uint8_t{0});
+        return;
+    }
+    test_segments(q.segments, q.ignore, flags, counters);
 }
 
 std::optional<OracleDetail> ShaftOracle::describe(const OracleState* state) const {

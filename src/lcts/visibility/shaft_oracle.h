@@ -45,6 +45,14 @@ class ShaftOracle final : public VisibilityOracle {
     /// against the candidates. The state holds the candidate lists.
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
+    /// The same for the segments of a volume query, with the box shaft of
+    /// its two boxes (their convex hull) built afresh: every primitive is a
+    /// candidate but those all segments ignore, each skipped by the segments
+    /// that ignore it. A shaft whose
+    /// walk would classify more kd cells than tracing the segments visits
+    /// (16 a segment) is given up: each segment is traced instead.
+    void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
+                       OracleCounters& counters) const override;
     /// The candidates as primitives: the blockers, then the boundary ones.
     std::optional<OracleDetail> describe(const OracleState* state) const override;
 
@@ -56,12 +64,33 @@ class ShaftOracle final : public VisibilityOracle {
     // The link's candidate lists, into this thread's scratch lists.
     void collect(const LinkPolygon& receiver, const LinkPolygon& source,
                  const ShaftCandidates* parent, OracleCounters& counters) const;
+    // Every primitive whose bounds meet this thread's shaft, from the parent's
+    // lists or by one walk of the kd-tree, into this thread's gathered list;
+    // false (and the list unfinished) when the walk would classify more than
+    // `budget` cells.
+    bool gather(const ShaftCandidates* parent, OracleCounters& counters,
+                std::uint64_t budget) const;
+    // Sorts the gathered primitives but `skip` into blockers and boundary
+    // candidates of the shaft between the point sets `a` and `b` (polygon
+    // vertices or box corners).
+    void sort_candidates(std::span<const Vec3> a, std::span<const Vec3> b,
+                         const IgnorePrims& skip) const;
+    // True when one blocker of this thread's lists spans the whole shaft
+    // between `a` and `b`.
+    bool spanned(std::span<const Vec3> a, std::span<const Vec3> b) const;
+    // The boundary candidates that some end point comes near, their planes
+    // oriented with both ends in front, into this thread's scratch.
+    void near_boundary(std::span<const Vec3> a, std::span<const Vec3> b) const;
+    // Tests `segments` against this thread's candidates; `ignore` is empty
+    // (ignore nothing) or one list per segment. Writes `blocked`.
+    void test_segments(std::span<const Ray> segments, std::span<const IgnorePrims> ignore,
+                       std::span<std::uint8_t> blocked, OracleCounters& counters) const;
     // Every corner-to-corner segment (in `corners`) meets `prim`: the cheap
     // first test of a blocker spanning the shaft.
     bool corners_all_blocked(std::uint32_t prim,
                              std::span<const SegmentPacket> corners) const;
-    bool blocks_whole_shaft(std::uint32_t prim, const LinkPolygon& receiver,
-                            const LinkPolygon& source) const;
+    bool blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> a,
+                            std::span<const Vec3> b) const;
 
     const KdTree* m_tree;
     ShaftKind m_kind;
