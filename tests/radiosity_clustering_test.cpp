@@ -9,6 +9,7 @@
 #include "lcts/scene/error.h"
 #include "lcts/scene/load.h"
 #include "radiosity/clusters.h"
+#include "radiosity/gathering.h"
 #include "radiosity_test_util.h"
 #include "scenes/room/room.h"
 #include "temp_dir_test.h"
@@ -138,6 +139,32 @@ TEST_F(Clustering, ClosedRoomBalancesItsEnergy) {
     for (std::uint32_t i = 0; i < sol.patches.size(); ++i)
         EXPECT_GT(sol.elements[i].radiosity.maxCoeff(), 0.0f)
             << "patch " << i << " receives no light";
+}
+
+// Push–pull loses no power: after a further iteration of a clustered
+// solution, the power its leaves receive (Σ A·H over leaves) is the power
+// gathered over every link, by elements and clusters (Σ A·gathered), to float
+// rounding, in every channel; and so after each of several iterations.
+TEST_F(Clustering, PushPullKeepsThePowerEveryLinkDelivers) {
+    const lcts::Scene scene = room(8, 7);
+    Solution sol = solve(scene, clustered(1e-3));
+    ASSERT_GT(sol.stats.cluster_links, 0u);
+    const std::vector<std::uint32_t> leaves = sol.leaves();
+    for (int iteration = 0; iteration < 3; ++iteration) {
+        gather_and_push_pull(sol, 1e-6);
+        lcts::Vec3d received = lcts::Vec3d::Zero(), delivered = lcts::Vec3d::Zero();
+        for (std::uint32_t id : leaves)
+            received += sol.elements[id].area * sol.elements[id].irradiance.cast<double>();
+        for (const Element& e : sol.elements)
+            delivered += e.area * e.gathered.cast<double>();
+        for (const Cluster& c : sol.clusters)
+            delivered += c.area * c.gathered.cast<double>();
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_GT(delivered[c], 0.0);
+            EXPECT_NEAR(received[c] / delivered[c], 1.0, 1e-5)
+                << "iteration " << iteration << ", channel " << c;
+        }
+    }
 }
 
 // Every kd-based oracle answers the cluster links' segments alike, so the
