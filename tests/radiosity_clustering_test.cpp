@@ -154,7 +154,8 @@ TEST_F(Clustering, PushPullKeepsThePowerEveryLinkDelivers) {
         gather_and_push_pull(sol, 1e-6);
         lcts::Vec3d received = lcts::Vec3d::Zero(), delivered = lcts::Vec3d::Zero();
         for (std::uint32_t id : leaves)
-            received += sol.elements[id].area * sol.elements[id].irradiance.cast<double>();
+            received +=
+                sol.elements[id].area * sol.elements[id].irradiance.cast<double>();
         for (const Element& e : sol.elements)
             delivered += e.area * e.gathered.cast<double>();
         for (const Cluster& c : sol.clusters)
