@@ -198,13 +198,13 @@ int main(int argc, char** argv) {
     }
 
     std::ostringstream md;
-    md << "# Scale: rooms from 10³ to 10⁵ input polygons\n\n"
+    md << "# Scale: rooms from 10³ to " << (million ? "10⁶" : quick ? "3·10³" : "10⁵")
+       << " input polygons\n\n"
        << "Written by `bench_scale` (`build/bin/bench_scale" << (quick ? " --quick" : "")
        << (million ? " --million" : "")
        << "` from the project root). CPU: " << lcts::bench::cpu_model() << ".\n\n"
        << "Each row is one `radiosity solve` of `radiosity scene room --boxes N --seed "
-          "1` "
-          "at the defaults (eps 1e-4, 16 rays, kd oracle) but `--clustering` and "
+          "1` at the defaults (eps 1e-4, 16 rays, kd oracle) but `--clustering` and "
           "`--threads`, writing the `.vtp`, the stats and the picture. *Wall* is the "
           "stats' `seconds.total`; *other* is what is neither refinement nor "
           "iterations (loading, patches, kd-tree, cluster hierarchy, checks, leaf "
