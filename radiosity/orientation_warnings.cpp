@@ -1,5 +1,6 @@
 #include "radiosity/orientation_warnings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -8,27 +9,28 @@
 
 namespace radiosity {
 
-bool scene_is_closed(const lcts::Scene& scene, const lcts::KdTree& tree) {
+bool lights_enclosed(const lcts::Scene& scene, const lcts::KdTree& tree) {
+    const std::vector<lcts::Vec3d> lights = lcts::light_positions(scene, 64);
+    if (lights.empty()) return false;
     const lcts::Aabb box = scene.geometry.bounds();
-    if (box.empty()) return false;
-    // A flat scene encloses nothing (and its centre may lie on a surface).
-    const lcts::Vec3 extent = box.hi - box.lo;
-    if (!(extent.minCoeff() > 1e-3f * extent.maxCoeff())) return false;
-    const float near = 1e-6f * extent.norm();
-    // Directions on a Fibonacci sphere.
-    constexpr int kRays = 1000;
+    const float near = 1e-6f * (box.hi - box.lo).norm();
+    // Directions on a Fibonacci sphere, about 1000 rays in all.
+    const int rays = std::max(16, 1000 / static_cast<int>(lights.size()));
     const double golden = M_PI * (3.0 - std::sqrt(5.0));
     lcts::TraversalCounters tc;
-    for (int i = 0; i < kRays; ++i) {
-        const double z = 1.0 - (2.0 * i + 1.0) / kRays;
-        const double r = std::sqrt(1.0 - z * z);
-        const double phi = golden * i;
-        lcts::Ray ray;
-        ray.org = box.center();
-        ray.dir = lcts::Vec3(static_cast<float>(r * std::cos(phi)),
-                             static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
-        const lcts::Hit hit = lcts::closest_hit(tree, ray, tc);
-        if (!hit.valid() || !(hit.t > near)) return false;
+    for (const lcts::Vec3d& light : lights) {
+        for (int i = 0; i < rays; ++i) {
+            const double z = 1.0 - (2.0 * i + 1.0) / rays;
+            const double r = std::sqrt(1.0 - z * z);
+            const double phi = golden * i;
+            lcts::Ray ray;
+            ray.org = light.cast<float>();
+            ray.dir = lcts::Vec3(static_cast<float>(r * std::cos(phi)),
+                                 static_cast<float>(r * std::sin(phi)),
+                                 static_cast<float>(z));
+            ray.tmin = near;  // past the light's own surface
+            if (!lcts::closest_hit(tree, ray, tc).valid()) return false;
+        }
     }
     return true;
 }
@@ -39,9 +41,9 @@ std::vector<std::string> orientation_warnings(const lcts::Scene& scene,
     std::vector<std::string> out;
     char line[400];
     const SolveStats& st = sol.stats;
-    if (st.emitted > 0.0 && st.escaped > 0.5 * st.emitted && scene_is_closed(scene, tree)) {
+    if (st.emitted > 0.0 && st.escaped > 0.5 * st.emitted && lights_enclosed(scene, tree)) {
         std::snprintf(line, sizeof line,
-                      "%.0f%% of the emitted power escapes although the scene is closed: "
+                      "%.0f%% of the emitted power escapes although surfaces enclose the lights: "
                       "surfaces may face outwards (the front is the counter-clockwise "
                       "side); try --two-sided",
                       100.0 * st.escaped / st.emitted);

@@ -11,13 +11,15 @@
 
 namespace radiosity {
 
-/// The scene is closed when each of 1000 rays from the centre of its bounding
-/// box, spread evenly over the sphere of directions, hits a primitive (from
-/// either side). `tree` is the kd-tree over scene.geometry.
-bool scene_is_closed(const lcts::Scene& scene, const lcts::KdTree& tree);
+/// The scene's surfaces enclose its lights when every ray from a light
+/// (lcts::light_positions, at most 64), about 1000 in all spread evenly over
+/// the sphere of directions, hits a primitive (from either side) past the
+/// light's own surface. `tree` is the kd-tree over scene.geometry.
+bool lights_enclosed(const lcts::Scene& scene, const lcts::KdTree& tree);
 
 /// One line per fault found, empty when none:
-/// - more than half the emitted power escapes a closed scene;
+/// - more than half the emitted power escapes although surfaces enclose
+///   the lights;
 /// - primitives that receive nothing (on either side) while the scene's
 ///   lights all lie behind them (lcts::Facing::Away), when together they make
 ///   at least 1% of the patch area.

@@ -88,8 +88,8 @@ TEST_F(CliInput, OutwardBoxWarnsAndTwoSidedLightsIt) {
     const fs::path box = write("box.obj", kOutwardBox);
     const RunResult dark = run_here("solve box.obj --stats dark.json" + kQuick);
     ASSERT_EQ(dark.status, 0) << dark.output;
-    EXPECT_NE(dark.output.find("warning: 100% of the emitted power escapes although the "
-                               "scene is closed"),
+    EXPECT_NE(dark.output.find("warning: 100% of the emitted power escapes although "
+                               "surfaces enclose the lights"),
               std::string::npos)
         << dark.output;
     EXPECT_NE(dark.output.find("6 surfaces"), std::string::npos) << dark.output;

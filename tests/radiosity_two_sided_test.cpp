@@ -17,8 +17,9 @@ using lcts::Vec3;
 using test::SceneBuilder;
 
 // A 2 m box whose walls face outwards (counter-clockwise seen from outside),
-// and a light quad inside near the top facing down.
-SceneBuilder inverted_box() {
+// and a light quad facing down at `lamp_height` (inside, near the top, by
+// default).
+SceneBuilder inverted_box(float lamp_height = 1.8f) {
     SceneBuilder sb;
     const auto wall = sb.material(Vec3(0.6f, 0.5f, 0.4f), Vec3::Zero());
     const auto lamp = sb.material(Vec3::Constant(0.3f), Vec3(4, 4, 4));
@@ -29,8 +30,9 @@ SceneBuilder inverted_box() {
     sb.quad({a, b, a}, {a, b, b}, {b, b, b}, {b, b, a}, wall);  // +y
     sb.quad({a, a, a}, {a, b, a}, {b, b, a}, {b, a, a}, wall);  // −z
     sb.quad({a, a, b}, {b, a, b}, {b, b, b}, {a, b, b}, wall);  // +z
-    sb.quad({0.8f, 1.8f, 0.8f}, {1.2f, 1.8f, 0.8f}, {1.2f, 1.8f, 1.2f},
-            {0.8f, 1.8f, 1.2f}, lamp);  // faces −y
+    const float h = lamp_height;
+    sb.quad({0.8f, h, 0.8f}, {1.2f, h, 0.8f}, {1.2f, h, 1.2f}, {0.8f, h, 1.2f},
+            lamp);  // faces −y
     return sb;
 }
 
@@ -44,7 +46,7 @@ SolverParams quick_params() {
 TEST(TwoSided, OutwardBoxGoesDarkAndIsFlagged) {
     const SceneBuilder sb = inverted_box();
     const lcts::KdTree tree(sb.scene.geometry, lcts::KdBuildParams::standard());
-    EXPECT_TRUE(scene_is_closed(sb.scene, tree));
+    EXPECT_TRUE(lights_enclosed(sb.scene, tree));
     const Solution sol = solve(sb.scene, quick_params(), &tree);
     EXPECT_NEAR(sol.stats.escaped, sol.stats.emitted, 1e-9 * sol.stats.emitted);
     const std::vector<std::string> w = orientation_warnings(sb.scene, sol, tree);
@@ -53,14 +55,16 @@ TEST(TwoSided, OutwardBoxGoesDarkAndIsFlagged) {
     EXPECT_NE(w[1].find("6 surfaces"), std::string::npos) << w[1];
 }
 
-// A flat scene encloses nothing, even where the centre of its bounds lies on
-// a surface; an open box is not closed either.
-TEST(TwoSided, FlatAndOpenScenesAreNotClosed) {
+// A flat scene encloses nothing, even where its light lies on the scene's
+// only surface; an open box without a light neither; nor a closed box under
+// an open sky with its light outside, although the centre of the scene's
+// bounds lies inside the box (a teapot on a floor).
+TEST(TwoSided, FlatAndOpenScenesDoNotEncloseTheirLights) {
     SceneBuilder flat;
     const auto lamp = flat.material(Vec3::Constant(0.3f), Vec3(4, 4, 4));
     flat.quad({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, lamp);
     const lcts::KdTree flat_tree(flat.scene.geometry, lcts::KdBuildParams::standard());
-    EXPECT_FALSE(scene_is_closed(flat.scene, flat_tree));
+    EXPECT_FALSE(lights_enclosed(flat.scene, flat_tree));
     const Solution sol = solve(flat.scene, quick_params(), &flat_tree);
     EXPECT_TRUE(orientation_warnings(flat.scene, sol, flat_tree).empty());
 
@@ -73,7 +77,17 @@ TEST(TwoSided, FlatAndOpenScenesAreNotClosed) {
     five.quad({a, b, a}, {a, b, b}, {b, b, b}, {b, b, a}, wall);
     five.quad({a, a, a}, {a, b, a}, {b, b, a}, {b, a, a}, wall);
     const lcts::KdTree five_tree(five.scene.geometry, lcts::KdBuildParams::standard());
-    EXPECT_FALSE(scene_is_closed(five.scene, five_tree));
+    EXPECT_FALSE(lights_enclosed(five.scene, five_tree));
+
+    // The inverted box (closed, facing out) stands on a floor of [−2, 4]² at
+    // y = 0, its lamp 1.8 above its top: the bounds' centre (1, 1.9, 1) is
+    // inside the box, the lamp sees the open sky.
+    SceneBuilder outside = inverted_box(3.8f);
+    const auto floor = outside.material(Vec3::Constant(0.5f), Vec3::Zero());
+    outside.quad({-2, 0, -2}, {-2, 0, 4}, {4, 0, 4}, {4, 0, -2}, floor);  // faces +y
+    const lcts::KdTree outside_tree(outside.scene.geometry,
+                                    lcts::KdBuildParams::standard());
+    EXPECT_FALSE(lights_enclosed(outside.scene, outside_tree));
 }
 
 TEST(TwoSided, TwoSidedSurfacesLightTheOutwardBoxWithEveryOracle) {

@@ -31,7 +31,7 @@ bool is_emitter(const Scene& scene, std::uint32_t prim) {
     return planar(scene.geometry, prim) && scene.material_of(prim).emission.maxCoeff() > 0.0f;
 }
 
-std::vector<Facing> facing_lights(const Scene& scene) {
+std::vector<Vec3d> light_positions(const Scene& scene, std::size_t at_most) {
     const Geometry& g = scene.geometry;
     std::vector<Vec3d> lights;
     for (const PointLight& l : scene.lights) lights.push_back(l.position.cast<double>());
@@ -41,14 +41,19 @@ std::vector<Facing> facing_lights(const Scene& scene) {
         plane_of(g, p, n, c);
         lights.push_back(c);
     }
-    // At most kMaxLights of them, evenly chosen, keep the test linear in the
-    // primitives.
-    if (lights.size() > kMaxLights) {
+    if (lights.size() > at_most) {
         std::vector<Vec3d> some;
-        for (std::size_t i = 0; i < kMaxLights; ++i)
-            some.push_back(lights[i * lights.size() / kMaxLights]);
+        for (std::size_t i = 0; i < at_most; ++i)
+            some.push_back(lights[i * lights.size() / at_most]);
         lights.swap(some);
     }
+    return lights;
+}
+
+std::vector<Facing> facing_lights(const Scene& scene) {
+    const Geometry& g = scene.geometry;
+    // At most kMaxLights of them keep the test linear in the primitives.
+    const std::vector<Vec3d> lights = light_positions(scene, kMaxLights);
     const double tol = 1e-6 * static_cast<double>(g.bounds().extent().norm());
     std::vector<Facing> out(g.size(), Facing::Neither);
     for (std::uint32_t p = 0; p < g.size(); ++p) {

@@ -16,12 +16,15 @@ enum class Facing {
     Light,    ///< it emits itself
 };
 
-/// Per primitive, how it faces the scene's lights: the centroids of its
-/// emitting triangles and polygons and its point lights (256 of them, evenly
-/// chosen in primitive order, when there are more). A light is in front
+/// Per primitive, how it faces the scene's lights (light_positions, at most
+/// 256). A light is in front
 /// (behind) when it lies more than 1e-6 of the scene's bounding-box diagonal
 /// on the normal's (the other) side of the plane.
 std::vector<Facing> facing_lights(const Scene& scene);
+
+/// The scene's point lights and the centroids of its emitting triangles and
+/// polygons, in that order; at most `at_most` of them, evenly chosen.
+std::vector<Vec3d> light_positions(const Scene& scene, std::size_t at_most);
 
 /// True when the primitive is a triangle, polygon or patch whose material
 /// emits (some channel > 0).
