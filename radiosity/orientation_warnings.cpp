@@ -25,9 +25,9 @@ bool lights_enclosed(const lcts::Scene& scene, const lcts::KdTree& tree) {
             const double phi = golden * i;
             lcts::Ray ray;
             ray.org = light.cast<float>();
-            ray.dir = lcts::Vec3(static_cast<float>(r * std::cos(phi)),
-                                 static_cast<float>(r * std::sin(phi)),
-                                 static_cast<float>(z));
+            ray.dir =
+                lcts::Vec3(static_cast<float>(r * std::cos(phi)),
+                           static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
             ray.tmin = near;  // past the light's own surface
             if (!lcts::closest_hit(tree, ray, tc).valid()) return false;
         }
@@ -41,12 +41,14 @@ std::vector<std::string> orientation_warnings(const lcts::Scene& scene,
     std::vector<std::string> out;
     char line[400];
     const SolveStats& st = sol.stats;
-    if (st.emitted > 0.0 && st.escaped > 0.5 * st.emitted && lights_enclosed(scene, tree)) {
-        std::snprintf(line, sizeof line,
-                      "%.0f%% of the emitted power escapes although surfaces enclose the lights: "
-                      "surfaces may face outwards (the front is the counter-clockwise "
-                      "side); try --two-sided",
-                      100.0 * st.escaped / st.emitted);
+    if (st.emitted > 0.0 && st.escaped > 0.5 * st.emitted &&
+        lights_enclosed(scene, tree)) {
+        std::snprintf(
+            line, sizeof line,
+            "%.0f%% of the emitted power escapes although surfaces enclose the lights: "
+            "surfaces may face outwards (the front is the counter-clockwise "
+            "side); try --two-sided",
+            100.0 * st.escaped / st.emitted);
         out.emplace_back(line);
     }
 
