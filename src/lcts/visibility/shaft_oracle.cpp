@@ -208,8 +208,8 @@ void ShaftOracle::sort_candidates(std::span<const Vec3> a, std::span<const Vec3>
     }
 }
 
-bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> a,
-                                     std::span<const Vec3> b) const {
+bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> ends_a,
+                                     std::span<const Vec3> ends_b) const {
     // A convex planar primitive that separates the two ends by more than the
     // margin and contains, with the margin, the crossing of every boundary
     // segment (corner of one end to corner of the other) with its plane
@@ -233,8 +233,8 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> a
         for (const Vec3& v : verts) corners.push_back(v.cast<double>());
     }
     double rlo, rhi, slo, shi;
-    distance_range(a, plane, rlo, rhi);
-    distance_range(b, plane, slo, shi);
+    distance_range(ends_a, plane, rlo, rhi);
+    distance_range(ends_b, plane, slo, shi);
     const bool separates =
         (rlo > m_margin && shi < -m_margin) || (slo > m_margin && rhi < -m_margin);
     if (!separates) return false;
@@ -254,8 +254,8 @@ bool ShaftOracle::blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> a
         if (m.dot(centroid - a) < 0.0) m = -m;
         edges.emplace_back(m, m.dot(a));
     }
-    for (const Vec3& r : a) {
-        for (const Vec3& s : b) {
+    for (const Vec3& r : ends_a) {
+        for (const Vec3& s : ends_b) {
             const Vec3d p = r.cast<double>(), q = s.cast<double>();
             const double sp = plane.distance(p), sq = plane.distance(q);
             const Vec3d x = p + (sp / (sp - sq)) * (q - p);

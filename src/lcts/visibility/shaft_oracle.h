@@ -89,8 +89,8 @@ class ShaftOracle final : public VisibilityOracle {
     // first test of a blocker spanning the shaft.
     bool corners_all_blocked(std::uint32_t prim,
                              std::span<const SegmentPacket> corners) const;
-    bool blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> a,
-                            std::span<const Vec3> b) const;
+    bool blocks_whole_shaft(std::uint32_t prim, std::span<const Vec3> ends_a,
+                            std::span<const Vec3> ends_b) const;
 
     const KdTree* m_tree;
     ShaftKind m_kind;
