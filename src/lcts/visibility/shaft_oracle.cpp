@@ -85,7 +85,7 @@ Scratch& scratch() {
 // Kd cells a volume query's shaft walk may classify per segment before it
 // gives up for tracing: a third of the cells one segment's traversal visits
 // in the 10⁵-polygon room, where 16 cells a segment gave the least time of
-// 16 and 48 (docs/results/scale.md).
+// 16 and 48 (docs/design-notes.md, "Clustering").
 constexpr std::uint64_t kWalkStepsPerSegment = 16;
 
 }  // namespace
@@ -400,21 +400,20 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
 
 void ShaftOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
                                 OracleCounters& counters) const {
-    ++counters.links;
     Scratch& s = scratch();
     s.shaft = box_shaft(q.receiver_box, q.source_box, m_margin);
     // The walk may take what tracing the segments would take; beyond that
     // (a shaft across much of the scene) each segment is traced instead.
     const std::uint64_t budget = kWalkStepsPerSegment * q.segments.size();
     if (!gather(nullptr, counters, budget)) {
-        TraversalCounters tc;
-        for (std::size_t i = 0; i < q.segments.size(); ++i)
-            blocked[i] = any_hit(*m_tree, q.segments[i], tc, q.ignore[i]) ? 1 : 0;
-        counters.rays += q.segments.size();
-        counters.traversal_steps += tc.steps;
-        counters.intersections += tc.intersections;
+        cast_volume_segments(
+            q, blocked, counters,
+            [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+                return any_hit(*m_tree, ray, tc, ignore);
+            });
         return;
     }
+    ++counters.links;
     const Aabb::Corners a = q.receiver_box.corners(), b = q.source_box.corners();
     sort_candidates(a.view(), b.view(), ignored_by_all(q));
     counters.state_entries += s.lists.blockers.size() + s.lists.boundary.size();
