@@ -42,13 +42,9 @@ bool ClusterLinkEvaluator::exchanges(NodeId receiver, NodeId source) const {
             normal = p.normal;
             offset = p.normal.dot(p.v[0]);
         }
-        const lcts::Aabb box = node_box(m_sol, b);
-        for (int k = 0; k < 8; ++k) {
-            const Vec3 corner((k & 1) ? box.hi.x() : box.lo.x(),
-                              (k & 2) ? box.hi.y() : box.lo.y(),
-                              (k & 4) ? box.hi.z() : box.lo.z());
+        const lcts::Aabb::Corners corners = node_box(m_sol, b).corners();
+        for (const Vec3& corner : corners.view())
             if (normal.dot(corner) - offset > m_plane_tol) return true;
-        }
         return false;
     };
     return sees(receiver, source) && sees(source, receiver);
