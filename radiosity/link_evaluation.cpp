@@ -75,9 +75,8 @@ EvaluatedLink LinkEvaluator::evaluate(std::uint32_t r, std::uint32_t s,
         std::optional<lcts::OracleDetail> d = m_oracle.describe(a.state.get());
         if (d) link.detail = std::make_unique<const lcts::OracleDetail>(std::move(*d));
     }
-    // A link whose samples are all blocked is refined rarely (see
-    // Refinement::round); its children start afresh rather than it holding
-    // state.
+    // A link whose samples are all blocked holds no state: should it be
+    // refined, its children start afresh.
     if (refinable && link.visibility > 0.0f) out.state = std::move(a.state);
     return out;
 }

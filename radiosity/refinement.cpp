@@ -110,7 +110,6 @@ std::vector<std::vector<std::uint8_t>> Refinement::decide(
     std::vector<std::vector<std::uint8_t>> decisions(before);
     std::vector<std::atomic<std::uint8_t>> marks(before);
     const double threshold = m_params.eps * m_power;
-    const double unseen_bound = std::min(1.0, 3.0 / std::max(1, m_params.rays));
     const double recv_variation = m_params.receiver_variation;
     const double src_variation = m_params.source_variation;
     std::atomic<bool> found{false};
@@ -146,11 +145,6 @@ std::vector<std::vector<std::uint8_t>> Refinement::decide(
         for (std::size_t i = 0; i < links.size(); ++i) {
             const Link& l = links[i];
             const Element& es = el[l.source];
-            // Visibility lowers the estimate only for links whose samples are
-            // all blocked, and only to the visible fraction such links may
-            // still have: with N blocked samples it is below 3/N at 95%
-            // confidence (rule of three).
-            const double seen = l.visibility > 0.0f ? 1.0 : unseen_bound;
             const double b_s = es.radiosity.maxCoeff();
             Decision d = kKeep;
             // Over the receiver the transport ranges over the points' form
@@ -159,11 +153,11 @@ std::vector<std::vector<std::uint8_t>> Refinement::decide(
             const double ff_range =
                 l.form_factor_max - (l.visibility < 1.0f ? 0.0f : l.form_factor_min);
             const bool vary_r = recv_variation > 0.0 &&
-                                rho * b_s * ff_range * seen > recv_variation * b_r &&
+                                rho * b_s * ff_range > recv_variation * b_r &&
                                 splittable(er);
             const bool vary_s =
                 src_variation > 0.0 &&
-                rho * l.form_factor * seen * spread[l.source] > src_variation * b_r &&
+                rho * l.form_factor * spread[l.source] > src_variation * b_r &&
                 splittable(es);
             // The receiver first: refining the source would split the link's
             // form-factor range without narrowing the receiver's.
@@ -171,8 +165,12 @@ std::vector<std::vector<std::uint8_t>> Refinement::decide(
                 d = kRefineReceiver;
             else if (vary_s)
                 d = kRefineSource;
+            // Visibility does not lower the estimate: links whose samples are
+            // all blocked would be kept for it, and those are the links whose
+            // blocked share came out high, so what they keep would be lost
+            // (measured in docs/design-notes.md, "Energy").
             if (d == kKeep) {
-                const double err = b_s * l.form_factor_max * seen * er.area;
+                const double err = b_s * l.form_factor_max * er.area;
                 if (err <= threshold) continue;
                 d = er.area >= es.area ? kRefineReceiver : kRefineSource;
                 if (!splittable(d == kRefineReceiver ? er : es)) continue;

@@ -42,11 +42,9 @@ inline constexpr std::size_t kClusteringFromPatches = 1000;
 struct SolverParams {
     lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Kd;
     /// BF refinement threshold: a link is refined while
-    /// max_rgb(B_source) · F_max · U · A_receiver > eps · (total emitted power),
+    /// max_rgb(B_source) · F_max · A_receiver > eps · (total emitted power),
     /// F_max the largest unoccluded point form factor over the receiver
-    /// samples, U = 1 when some sample is visible and min(1, 3 / rays) when
-    /// all are blocked (such a link may still see its source between the
-    /// samples: below 3/N of it at 95% confidence).
+    /// samples, whatever its visibility.
     double eps = 1e-4;
     /// Per-element criteria, each off when 0. BF refinement bounds the power a
     /// link misplaces, not the radiosity of one small descendant of its
@@ -56,10 +54,10 @@ struct SolverParams {
     /// accumulates over bounces). With receiver_variation R > 0 a link is
     /// refined at the receiver while its transport varies over the receiver by
     /// more than R times the receiver's radiosity:
-    /// ρ_r · max_rgb(B_s) · (F_max − F_min) · V̂ > R · B_r over the receiver
-    /// points (F_min taken as 0 when some samples are blocked; V̂ as in eps).
+    /// ρ_r · max_rgb(B_s) · (F_max − F_min) > R · B_r over the receiver
+    /// points (F_min taken as 0 when some samples are blocked).
     /// Otherwise, with source_variation S > 0, at the source while
-    /// ρ_r · F · V̂ · ΔB_s > S · B_r, ΔB_s the range of the source's leaves'
+    /// ρ_r · F · ΔB_s > S · B_r, ΔB_s the range of the source's leaves'
     /// radiosity. Both cost many more elements (see docs/results/radiosity.md).
     double receiver_variation = 0.0;
     double source_variation = 0.0;  ///< see receiver_variation
