@@ -18,8 +18,8 @@
 // 40 000 paths per element, agreed with the reference on 16 elements within 0.3–2.7 %.)
 //
 // Both meshes are of the same patches, so neither has the floor under the blocks
-// (make_patches cuts it away). Measured: RMS per wall floor 1.7 %, ceiling 1.6 %,
-// back 1.7 %, left 1.7 %, right 1.4 % (wall means within 0.1–0.9 %), 24 297
+// (make_patches cuts it away). Measured: RMS per wall floor 1.6 %, ceiling 1.6 %,
+// back 1.7 %, left 1.7 %, right 1.4 % (wall means within 0.0–0.8 %), 24 297
 // leaves. At the default settings (BF refinement alone) it is floor 6.9 %, ceiling
 // 9.5 %, back 4.8 %, left 6.6 %, right 4.0 %: leaves coarser than the reference
 // where the radiosity varies, and a ceiling 1.7 % dark (2.3 % before the cut;
