@@ -4,17 +4,18 @@
 // input patch is cut into a uniform grid of elements of about equal area; the form
 // factor of every element pair is the analytic point-to-polygon contour formula
 // (Lambert; REFERENCES §5, written out again below) at stratified receiver points,
-// each point weighted by one visibility segment to a stratified point of the source
-// element, cast with Embree; then Jacobi iteration of B = E + ρ Σ_j F_ij B_j to
-// convergence, RGB. Nothing is stored: the reference is regenerated on every run
-// (seeded, so it is the same every time).
+// each point weighted by one visibility segment to a stratified point of the part of
+// the source element in front of it, cast with Embree; then Jacobi iteration of
+// B = E + ρ Σ_j F_ij B_j to convergence, RGB. Nothing is stored: the reference is
+// regenerated on every run (seeded, so it is the same every time).
 //
 // The hierarchical solution (SolverParams defaults plus the per-element variation
 // criteria, receiver 2e-2 and source 2e-3) is averaged over each reference element
-// by exact polygon overlap with its leaves and compared wall by wall. The
-// reference's own form factors are checked against an independent estimate: the
-// fraction of cosine-weighted hemisphere rays from each element that first hit the
-// front side of a patch. (A one-off path tracer with next-event estimation, not kept,
+// by exact polygon overlap with its leaves and compared surface by surface: the five
+// walls and the five visible faces of each block. The reference's own form factors
+// are checked on each surface against an independent estimate: the fraction of
+// cosine-weighted hemisphere rays from each element that first hit the front side
+// of a patch. (A one-off path tracer with next-event estimation, not kept,
 // 40 000 paths per element, agreed with the reference on 16 elements within 0.3–2.7 %.)
 //
 // Both meshes are of the same patches, so neither has the floor under the blocks
@@ -22,7 +23,7 @@
 // back 1.7 %, left 1.7 %, right 1.4 % (wall means within 0.0–0.8 %), 24 297
 // leaves. At the default settings (BF refinement alone) it is floor 6.9 %, ceiling
 // 9.5 %, back 4.8 %, left 6.6 %, right 4.0 %: leaves coarser than the reference
-// where the radiosity varies, and a ceiling 1.7 % dark (2.3 % before the cut;
+// where the radiosity varies, and a ceiling 1.6 % dark (2.3 % before the cut;
 // docs/design-notes.md, "Energy").
 #include <gtest/gtest.h>
 #include <tbb/blocked_range.h>
@@ -177,6 +178,27 @@ std::vector<RefElement> uniform_mesh(const std::vector<InputPatch>& patches,
 // ---------------------------------------------------------------------------
 // Form factors and visibility
 
+/// The part of convex polygon `poly` in the half-space n·(y − x) ≥ 0 that a
+/// point x with normal n can see (Sutherland–Hodgman, one plane): at most one
+/// vertex more than the polygon.
+struct FrontPart {
+    std::array<Vec3d, 8> v{};
+    std::size_t count = 0;
+    std::span<const Vec3d> view() const { return {v.data(), count}; }
+};
+FrontPart front_part(const Vec3d& x, const Vec3d& n, std::span<const Vec3d> poly) {
+    FrontPart out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Vec3d& a = poly[i];
+        const Vec3d& b = poly[(i + 1) % poly.size()];
+        const double da = n.dot(a - x), db = n.dot(b - x);
+        if (da >= 0.0) out.v[out.count++] = a;
+        if ((da >= 0.0) != (db >= 0.0))
+            out.v[out.count++] = a + (da / (da - db)) * (b - a);
+    }
+    return out;
+}
+
 /// Form factor from a differential area at `x` (unit normal `n`) to the convex
 /// polygon `poly` whose front side faces along `poly_normal`, by Lambert's
 /// contour formula F = (1/2π) |Σ_i γ_i n·(r_i × r_{i+1})/|r_i × r_{i+1}||,
@@ -186,24 +208,39 @@ std::vector<RefElement> uniform_mesh(const std::vector<InputPatch>& patches,
 double point_to_polygon(const Vec3d& x, const Vec3d& n, std::span<const Vec3d> poly,
                         const Vec3d& poly_normal) {
     if ((x - poly[0]).dot(poly_normal) <= 0.0) return 0.0;
-    // Clip to the receiver's front half-space (Sutherland–Hodgman, one plane).
-    std::array<Vec3d, 8> r{};
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-        const Vec3d a = poly[i] - x, b = poly[(i + 1) % poly.size()] - x;
-        const double da = n.dot(a), db = n.dot(b);
-        if (da >= 0.0) r[m++] = a;
-        if ((da >= 0.0) != (db >= 0.0)) r[m++] = a + (da / (da - db)) * (b - a);
-    }
+    const FrontPart front = front_part(x, n, poly);
+    const std::size_t m = front.count;
     if (m < 3) return 0.0;
     double sum = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
-        const Vec3d c = r[i].cross(r[(i + 1) % m]);
+        const Vec3d a = front.v[i] - x, b = front.v[(i + 1) % m] - x;
+        const Vec3d c = a.cross(b);
         const double len = c.norm();
         if (len == 0.0) continue;  // collinear with x: the edge subtends no angle
-        sum += std::atan2(len, r[i].dot(r[(i + 1) % m])) * n.dot(c) / len;
+        sum += std::atan2(len, a.dot(b)) * n.dot(c) / len;
     }
     return std::abs(sum) / (2.0 * std::numbers::pi);
+}
+
+/// The point of convex polygon `poly` at (u, v) in [0,1)², uniform by area: u
+/// picks a fan triangle from the first vertex by area and is rescaled, then
+/// (u', v) map onto that triangle.
+Vec3d uniform_point(std::span<const Vec3d> poly, double u, double v) {
+    double total = 0.0;
+    std::array<double, 8> area{};
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
+        area[i] = 0.5 * (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).norm();
+        total += area[i];
+    }
+    double pick = u * total;
+    std::size_t t = 1;
+    while (t + 2 < poly.size() && pick > area[t]) pick -= area[t++];
+    double s = area[t] > 0.0 ? std::clamp(pick / area[t], 0.0, 1.0) : 0.0, w = v;
+    if (s + w > 1.0) {
+        s = 1.0 - s;
+        w = 1.0 - w;
+    }
+    return poly[0] + s * (poly[t] - poly[0]) + w * (poly[t + 1] - poly[0]);
 }
 
 /// True when some corner of `b` lies strictly in front of `a`'s plane and some
@@ -233,12 +270,17 @@ using Row = std::vector<std::pair<std::uint32_t, double>>;
 
 /// F_ij for every source j of receiver element i:
 ///   F_ij ≈ Σ_s w_s F(x_s → P_j) v(x_s, y_s) / Σ_s w_s,
-/// x_s the N = k² stratified receiver points, F the contour formula, v = 1 when
-/// the segment from x_s to y_s is unoccluded, y_s the stratified source points
-/// in a random order (a seeded permutation per pair), w_s = J_i(x_s) J_j(y_s)
-/// the area densities of the two parameterisations. This estimates
-/// (1/A_i) ∫_{A_i} F(x → P_j) V(x, P_j) dA_x with V the fraction of P_j's area
-/// seen from x. The two elements' own primitives are ignored by the segments.
+/// x_s the N = k² stratified receiver points, F the contour formula over the
+/// part of P_j in front of x_s, v = 1 when the segment from x_s to y_s is
+/// unoccluded, y_s uniform by area on that same front part at the stratified
+/// source points in a random order (a seeded permutation per pair), w_s =
+/// J_i(x_s) the area density of the receiver's parameterisation. This
+/// estimates (1/A_i) ∫_{A_i} F(x → P_j) V(x, P_j) dA_x with V the fraction of
+/// the front part's area seen from x. (A y_s on P_j behind x's plane would
+/// test a segment that no light follows: such segments, from block faces to
+/// floor pieces that straddle the faces' planes, made the blocks' form-factor
+/// sums up to 1.8 % lower than the hemisphere rays'.) The two elements' own
+/// primitives are ignored by the segments.
 Row form_factor_row(std::uint32_t i, const std::vector<RefElement>& mesh,
                     const std::vector<InputPatch>& patches, const lcts::EmbreeScene& rt,
                     double plane_tol) {
@@ -263,10 +305,13 @@ Row form_factor_row(std::uint32_t i, const std::vector<RefElement>& mesh,
         for (std::size_t s = 0; s < kSamples; ++s) {
             const auto& p = recv[s];
             const auto& q = src[order[s]];
-            const Vec3d x = ri.at(p[0], p[1]), y = sj.at(q[0], q[1]);
+            const Vec3d x = ri.at(p[0], p[1]);
             point_ff[s] = point_to_polygon(x, ri.normal, sj.corners(), sj.normal);
-            weight[s] = ri.jacobian(p[0], p[1]) * sj.jacobian(q[0], q[1]);
+            weight[s] = ri.jacobian(p[0], p[1]);
             weights += weight[s];
+            const FrontPart front = front_part(x, ri.normal, sj.corners());
+            const Vec3d y =
+                point_ff[s] > 0.0 ? uniform_point(front.view(), q[0], q[1]) : x;
             rays[s] = lcts::Ray{x.cast<float>(), (y - x).cast<float>(), 0.0f, 1.0f};
             live += point_ff[s] > 0.0 ? 1 : 0;
         }
@@ -506,10 +551,17 @@ std::vector<Vec3d> leaves_over(const Solution& sol, const std::vector<RefElement
 /// of an axis and which lies on the side of the scene's bounding box it faces
 /// away from (within 1% of the box size); empty for the light, "blocks" for the
 /// rest (the faces of the two blocks).
-std::string wall_of(const InputPatch& p, const lcts::Aabb& box) {
+// The surface a patch belongs to: a wall, or a face of the short or the tall
+// block named by its normal's dominant direction ("tall block -z" faces the
+// open front); empty for the light.
+std::string surface_of(const InputPatch& p, const lcts::Aabb& box) {
     if (p.emission.maxCoeff() > 0.0f) return {};
     Vec3 c = Vec3::Zero();
-    for (int i = 0; i < p.count; ++i) c += p.v[std::size_t(i)];
+    float top = box.lo.y();
+    for (int i = 0; i < p.count; ++i) {
+        c += p.v[std::size_t(i)];
+        top = std::max(top, p.v[std::size_t(i)].y());
+    }
     c /= float(p.count);
     const float tol = 0.01f * box.extent().maxCoeff();
     const auto on = [&](int axis, float sign) {
@@ -522,7 +574,13 @@ std::string wall_of(const InputPatch& p, const lcts::Aabb& box) {
     if (on(2, -1)) return "back";
     if (on(0, -1)) return "left (red)";
     if (on(0, +1)) return "right (green)";
-    return "blocks";
+    // The short block is 165 mm high, the tall one 330 mm, the box 548.8 mm.
+    const std::string block =
+        top - box.lo.y() < 0.45f * box.extent().y() ? "short block " : "tall block ";
+    int axis = 0;
+    p.normal.cwiseAbs().maxCoeff(&axis);
+    const char* const names[3][2] = {{"-x", "+x"}, {"-y", "top"}, {"-z", "+z"}};
+    return block + names[axis][p.normal[axis] > 0.0f ? 1 : 0];
 }
 
 lcts::Scene cornell() {
@@ -530,13 +588,18 @@ lcts::Scene cornell() {
                             "cornell-box.obj");
 }
 
-// Metric, per wall W (its reference elements e, areas a_e) and channel c:
+// Metric, per surface W (a wall or a block's face; its reference elements e,
+// areas a_e) and channel c:
 //   rms_c = sqrt(Σ_e a_e (H_e,c − R_e,c)² / Σ_e a_e) / (Σ_e a_e R_e,c / Σ_e a_e),
+//   mean_c = (Σ_e a_e (H_e,c − R_e,c) / Σ_e a_e) / (Σ_e a_e R_e,c / Σ_e a_e),
 // R_e the reference radiosity of e, H_e the area-weighted average of the
-// hierarchical leaves over e. The wall's figure is the largest of the three
-// channels; it must be at most 2% for each of the five walls. The blocks' faces
-// are reported too, not asserted.
-TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
+// hierarchical leaves over e; a surface's figure is the largest of the three
+// channels. Each wall must be within 2 % RMS and 1 % mean (measured: at most
+// 1.7 % and 0.8 %, the ceiling the darkest; the default settings' bias was
+// −2.3 % there), each block face within 5 % and 2 % (measured: 4.7 % and
+// 1.5 %, on the short block's face towards the open front, whose mean
+// radiosity is a tenth of the floor's; 36 reference elements).
+TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
     const lcts::Scene scene = cornell();
 
     lcts::Stopwatch clock;
@@ -574,36 +637,30 @@ TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
     lcts::Aabb box;
     for (const InputPatch& p : patches)
         for (int i = 0; i < p.count; ++i) box.extend(p.v[std::size_t(i)]);
-    // Per leaf, its wall (empty for the light).
-    std::vector<std::string> leaf_wall(sol.elements.size());
+    // Per leaf, its surface (empty for the light).
+    std::vector<std::string> leaf_surface(sol.elements.size());
     for (std::uint32_t id : sol.leaves())
-        leaf_wall[id] = wall_of(sol.patches[sol.elements[id].patch], box);
+        leaf_surface[id] = surface_of(sol.patches[sol.elements[id].patch], box);
 
-    struct Wall {
-        const char* name;
-        const char* key;  ///< RecordProperty name
-        bool asserted;
-    };
-    const Wall walls[] = {{"floor", "floor", true},
-                          {"ceiling", "ceiling", true},
-                          {"back", "back", true},
-                          {"left (red)", "left_red", true},
-                          {"right (green)", "right_green", true},
-                          {"blocks", "blocks", false}};
+    std::vector<std::string> surfaces = {"floor", "ceiling", "back", "left (red)",
+                                         "right (green)"};
+    for (const char* block : {"short block ", "tall block "})
+        for (const char* face : {"-x", "+x", "-z", "+z", "top"})
+            surfaces.push_back(std::string(block) + face);
     std::printf(
         "reference: %zu elements, %zu segments per pair, %d Jacobi sweeps, %.1f s; "
         "hierarchical: %zu leaves, %zu links, %.1f s\n",
         n, kSamples, ref.iterations, reference_seconds, sol.stats.leaves, sol.stats.links,
         solve_seconds);
-    std::printf("%-14s %5s  %-26s %-26s %-23s %s\n", "wall", "elems",
+    std::printf("%-15s %5s  %-26s %-26s %-23s %s\n", "surface", "elems",
                 "mean reference B (RGB)", "mean difference (RGB)", "RMS difference (RGB)",
                 "mean ΣF: reference, hemisphere rays, hierarchical");
-    for (const auto& [wall, key, asserted] : walls) {
+    for (const std::string& surface : surfaces) {
         double area = 0.0, f_ref = 0.0, f_rays = 0.0;
         Vec3d mean = Vec3d::Zero(), diff = Vec3d::Zero(), sq = Vec3d::Zero();
         int count = 0;
         for (std::size_t k = 0; k < n; ++k) {
-            if (wall_of(patches[mesh[k].patch], box) != wall) continue;
+            if (surface_of(patches[mesh[k].patch], box) != surface) continue;
             const double a = mesh[k].area;
             const Vec3d d = hier[k] - ref.radiosity[k];
             area += a;
@@ -614,10 +671,10 @@ TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
             f_rays += a * closure[k];
             ++count;
         }
-        ASSERT_GT(count, 0) << "no patch found for the " << wall;
+        ASSERT_GT(count, 0) << "no patch found for the " << surface;
         double leaf_area = 0.0, f_hier = 0.0;
         for (std::uint32_t id : sol.leaves())
-            if (leaf_wall[id] == wall) {
+            if (leaf_surface[id] == surface) {
                 leaf_area += sol.elements[id].area;
                 f_hier += sol.elements[id].area * transport[id];
             }
@@ -628,20 +685,25 @@ TEST(RadiosityReference, CornellBoxWallsWithinTwoPercentRms) {
         const Vec3d bias = (diff / area).cwiseQuotient(mean);
         const Vec3d rms = (sq / area).cwiseSqrt().cwiseQuotient(mean);
         std::printf(
-            "%-14s %5d  %7.4f %7.4f %7.4f   %+6.2f%% %+6.2f%% %+6.2f%%  %5.2f%% "
-            "%5.2f%% %5.2f%%  %.4f %.4f %.4f%s\n",
-            wall, count, mean[0], mean[1], mean[2], 100 * bias[0], 100 * bias[1],
-            100 * bias[2], 100 * rms[0], 100 * rms[1], 100 * rms[2], f_ref, f_rays,
-            f_hier, asserted ? "" : "  (not asserted)");
-        testing::Test::RecordProperty(std::string("rms_percent_") + key,
+            "%-15s %5d  %7.4f %7.4f %7.4f   %+6.2f%% %+6.2f%% %+6.2f%%  %5.2f%% "
+            "%5.2f%% %5.2f%%  %.4f %.4f %.4f\n",
+            surface.c_str(), count, mean[0], mean[1], mean[2], 100 * bias[0],
+            100 * bias[1], 100 * bias[2], 100 * rms[0], 100 * rms[1], 100 * rms[2], f_ref,
+            f_rays, f_hier);
+        std::string key = surface;
+        std::erase_if(key, [](char c) { return c == '(' || c == ')'; });
+        std::replace(key.begin(), key.end(), ' ', '_');
+        testing::Test::RecordProperty("rms_percent_" + key,
                                       std::to_string(100 * rms.maxCoeff()));
         // The reference's form factors agree with the hemisphere rays (checks the
         // reference itself; 1024 rays per element leave about 0.1% of noise).
-        EXPECT_NEAR(f_ref, f_rays, 0.005 * f_rays) << wall << ": reference form factors";
-        if (asserted) {
-            EXPECT_LE(rms.maxCoeff(), 0.02)
-                << wall << ": RMS relative difference (R, G, B) " << rms.transpose();
-        }
+        EXPECT_NEAR(f_ref, f_rays, 0.005 * f_rays)
+            << surface << ": reference form factors";
+        const bool wall = surface.find("block") == std::string::npos;
+        EXPECT_LE(rms.maxCoeff(), wall ? 0.02 : 0.05)
+            << surface << ": RMS relative difference (R, G, B) " << rms.transpose();
+        EXPECT_LE(bias.cwiseAbs().maxCoeff(), wall ? 0.01 : 0.02)
+            << surface << ": mean relative difference (R, G, B) " << bias.transpose();
     }
 }
 
