@@ -4,8 +4,15 @@
 // integral of each link), the visibility estimate's error (the link's
 // segments against 1024 segments of the same oracle), and what links with
 // exact form factor and that visibility do not carry (pairs without a link,
-// area-averaged source radiosity, F·V against the occluded form factor); and
-// lists the patches whose light escapes. All figures are percent of the
+// area-averaged source radiosity, F·V against the occluded form factor; and
+// the links the solver dropped at the end because all their segments were
+// blocked, which it cannot see; the visibility term covers only the links kept,
+// whose segments saw some of their source). Of what is not carried, it
+// estimates the share of area-averaged sources: per link from a source with leaves below it, the
+// leaves' own radiosity times their exact exchange areas with the receiver,
+// against the source's mean times the link's, both at the link's fine
+// visibility (the leaves' own visibility differs; this part is left out).
+// It lists the patches whose light escapes. All figures are percent of the
 // emitted power, channel means.
 //
 //   bench_energy_budget SCENE [--eps E] [--min-area A] [--ff-points N] [--rays N]
@@ -59,20 +66,40 @@ int main(int argc, char** argv) {
     const radiosity::Solution sol = radiosity::solve(scene, p, &tree);
     const auto& el = sol.elements;
 
-    // Per link, the exact unoccluded exchange area A_r F_rs and a visibility
-    // from 1024 segments.
+    // Per link, the exact unoccluded exchange area A_r F_rs, a visibility from
+    // 1024 segments, and the source's leaves' Σ B_c · A_r F_rc (its mean B
+    // times A_r F_rs for a leaf source).
     const std::unique_ptr<lcts::VisibilityOracle> oracle =
         lcts::make_visibility_oracle(p.visibility, scene.geometry, &tree);
-    std::vector<std::vector<double>> exact(el.size()), fine(el.size());
+    std::vector<std::vector<double>> exact(el.size()), fine(el.size()),
+        by_leaves(el.size());
     radiosity::parallel_each(el.size(), [&](std::size_t r) {
         const std::vector<lcts::Vec3d> rc = corners_d(el[r]);
         lcts::OracleCounters counters;
         for (const radiosity::Link& l : sol.links[r]) {
             const radiosity::Element& es = el[l.source];
             exact[r].push_back(lcts::polygon_exchange_area(rc, corners_d(es)));
+            double leaves_sum = es.radiosity.cast<double>().mean() * exact[r].back();
+            if (!es.leaf()) {
+                leaves_sum = 0.0;
+                for (std::vector<std::uint32_t> below{l.source}; !below.empty();) {
+                    const radiosity::Element& c = el[below.back()];
+                    below.pop_back();
+                    if (c.leaf()) {
+                        leaves_sum += c.radiosity.cast<double>().mean() *
+                                      lcts::polygon_exchange_area(rc, corners_d(c));
+                        continue;
+                    }
+                    for (int k = 0; k < 4; ++k)
+                        below.push_back(static_cast<std::uint32_t>(c.first_child + k));
+                }
+            }
+            by_leaves[r].push_back(leaves_sum);
+            const radiosity::InputPatch& pr = sol.patches[el[r].patch];
+            const radiosity::InputPatch& ps = sol.patches[es.patch];
             lcts::VisibilityQuery q;
-            q.receiver = {el[r].corners(), sol.patches[el[r].patch].prim};
-            q.source = {es.corners(), sol.patches[es.patch].prim};
+            q.receiver = {el[r].corners(), pr.prim, pr.twin};
+            q.source = {es.corners(), ps.prim, ps.twin};
             q.samples = 1024;
             q.seed = 0x5eed ^ (r * 0x9e3779b97f4a7c15ull) ^ l.source;
             q.want_state = false;
@@ -83,7 +110,7 @@ int main(int argc, char** argv) {
     const std::size_t np = sol.patches.size();
     std::vector<double> leaving(np, 0.0), delivered(np, 0.0);
     double area_leaves = 0.0, covered = 0.0;
-    double d_est = 0.0, d_exact_vis = 0.0, d_exact_fine = 0.0;
+    double d_est = 0.0, d_exact_vis = 0.0, d_exact_fine = 0.0, d_leaves_fine = 0.0;
     for (std::uint32_t id : sol.leaves()) {
         leaving[el[id].patch] += el[id].area * el[id].radiosity.cast<double>().mean();
         area_leaves += el[id].area;
@@ -96,6 +123,7 @@ int main(int argc, char** argv) {
             d_est += est;
             d_exact_vis += exact[r][i] * l.visibility * b;
             d_exact_fine += exact[r][i] * fine[r][i] * b;
+            d_leaves_fine += by_leaves[r][i] * fine[r][i];
             covered += exact[r][i];
             delivered[el[l.source].patch] += est;
         }
@@ -113,6 +141,8 @@ int main(int argc, char** argv) {
                 pc(d_exact_fine - d_exact_vis));
     std::printf("  not carried by exact F, fine V     %8.4f %%\n",
                 pc(total_leaving - d_exact_fine));
+    std::printf("    area-averaged sources (leaves - mean) %8.4f %%\n",
+                pc(d_leaves_fine - d_exact_fine));
     std::printf("    uncovered area (B = 1): %.4f %% of the leaves' area\n",
                 100.0 * (area_leaves - covered) / area_leaves);
     std::vector<std::size_t> order(np);
