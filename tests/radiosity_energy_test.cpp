@@ -135,11 +135,11 @@ TEST(Energy, ClosedRoomOfSixtyBoxesKeepsItsLight) {
 // standing on the floor and one floating box included, emits E and reflects
 // ρ. The exact radiosity is E / (1 − ρ) everywhere, whatever the occluders.
 // Measured (relative to it, area-weighted over the leaves): BF refinement
-// alone (the defaults, eps 1e-4) +0.17 % mean, 4.3 % RMS, 49 % at worst: a
+// alone (the defaults, eps 1e-4) +0.29 % mean, 4.3 % RMS, 49 % at worst: a
 // leaf in a corner of the room inherits its ancestors' area-averaged
 // transport from the whole room and adds its own links to the walls beside
-// it (ΣF = 1.49 against an exact 1.03); with receiver_variation 2e-2 −0.09 %
-// mean, 1.1 % RMS, 9.1 % at worst.
+// it (ΣF = 1.49 against an exact 1.03); with receiver_variation 2e-2 −0.05 %
+// mean, 1.1 % RMS, 8.4 % at worst.
 struct FurnaceError {
     double mean = 0.0, rms = 0.0, worst = 0.0;
 };
