@@ -150,11 +150,7 @@ void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> bl
     // A cut costs a full traversal per boundary segment and has no children
     // to serve: built only where it needs fewer traversals than it saves.
     if (r.count * s.count >= q.segments.size()) {
-        cast_volume_segments(
-            q, blocked, counters,
-            [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
-                return any_hit(*m_tree, ray, tc, ignore);
-            });
+        trace_volume_segments(*m_tree, q, blocked, counters);
         return;
     }
     const std::shared_ptr<const HlctsState> state =

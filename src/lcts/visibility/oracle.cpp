@@ -163,6 +163,15 @@ IgnorePrims ignored_by_all(const VolumeQuery& q) {
     return {ids[0], ids[1], ids[2], ids[3]};
 }
 
+void trace_volume_segments(const KdTree& tree, const VolumeQuery& q,
+                           std::span<std::uint8_t> blocked, OracleCounters& counters) {
+    cast_volume_segments(
+        q, blocked, counters,
+        [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+            return any_hit(tree, ray, tc, ignore);
+        });
+}
+
 LinkSamples link_samples(const VisibilityQuery& q) {
     thread_local std::vector<Ray> segments;
     thread_local std::vector<double> weight;

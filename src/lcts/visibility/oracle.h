@@ -291,6 +291,12 @@ void cast_volume_segments(const VolumeQuery& q, std::span<std::uint8_t> blocked,
     counters.intersections += tc.intersections;
 }
 
+/// The volume query's segments, each traced from the root of `tree` by one
+/// TA_B^rec any-hit query (cast_volume_segments with any_hit): what the
+/// shaft and hlcts backends fall back to where their shaft would not pay.
+void trace_volume_segments(const KdTree& tree, const VolumeQuery& q,
+                           std::span<std::uint8_t> blocked, OracleCounters& counters);
+
 /// SplitMix64 step: a well-mixed 64-bit value from `state`, which advances.
 inline std::uint64_t splitmix64(std::uint64_t& state) {
     std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);

@@ -406,11 +406,7 @@ void ShaftOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> bl
     // (a shaft across much of the scene) each segment is traced instead.
     const std::uint64_t budget = kWalkStepsPerSegment * q.segments.size();
     if (!gather(nullptr, counters, budget)) {
-        cast_volume_segments(
-            q, blocked, counters,
-            [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
-                return any_hit(*m_tree, ray, tc, ignore);
-            });
+        trace_volume_segments(*m_tree, q, blocked, counters);
         return;
     }
     ++counters.links;
