@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "lcts/geometry/polygon.h"
 #include "lcts/traverse/kd_traversal.h"
@@ -74,7 +75,9 @@ class LctsBuilder {
           m_parent(parent),
           m_n(static_cast<int>(rays.size())) {
         if (rays.empty() || rays.size() > kMaxBoundaryRays)
-            throw std::invalid_argument("Lcts::build: need 1 to 64 boundary rays");
+            throw std::invalid_argument("Lcts::build: need 1 to " +
+                                        std::to_string(kMaxBoundaryRays) +
+                                        " boundary rays");
         if (histories.size() != rays.size())
             throw std::invalid_argument("Lcts::build: one history per boundary ray");
         m_hist.resize(rays.size());
