@@ -199,16 +199,12 @@ FrontPart front_part(const Vec3d& x, const Vec3d& n, std::span<const Vec3d> poly
     return out;
 }
 
-/// Form factor from a differential area at `x` (unit normal `n`) to the convex
-/// polygon `poly` whose front side faces along `poly_normal`, by Lambert's
+/// Form factor from a differential area at `x` (unit normal `n`) to the part
+/// `front` of a convex polygon that x can see (front_part), by Lambert's
 /// contour formula F = (1/2π) |Σ_i γ_i n·(r_i × r_{i+1})/|r_i × r_{i+1}||,
-/// r_i = v_i − x, γ_i the angle between r_i and r_{i+1}, after clipping the
-/// polygon to the half-space n·(y − x) ≥ 0 that x can see. Zero when x is not
-/// in front of the polygon. `x` must not lie on the polygon.
-double point_to_polygon(const Vec3d& x, const Vec3d& n, std::span<const Vec3d> poly,
-                        const Vec3d& poly_normal) {
-    if ((x - poly[0]).dot(poly_normal) <= 0.0) return 0.0;
-    const FrontPart front = front_part(x, n, poly);
+/// r_i = v_i − x, γ_i the angle between r_i and r_{i+1}. `x` must lie in front
+/// of the polygon and not on it.
+double point_to_front_part(const Vec3d& x, const Vec3d& n, const FrontPart& front) {
     const std::size_t m = front.count;
     if (m < 3) return 0.0;
     double sum = 0.0;
@@ -306,10 +302,13 @@ Row form_factor_row(std::uint32_t i, const std::vector<RefElement>& mesh,
             const auto& p = recv[s];
             const auto& q = src[order[s]];
             const Vec3d x = ri.at(p[0], p[1]);
-            point_ff[s] = point_to_polygon(x, ri.normal, sj.corners(), sj.normal);
+            // Nothing of P_j is seen from a point behind its plane.
+            const FrontPart front = (x - sj.v[0]).dot(sj.normal) > 0.0
+                                        ? front_part(x, ri.normal, sj.corners())
+                                        : FrontPart{};
+            point_ff[s] = point_to_front_part(x, ri.normal, front);
             weight[s] = ri.jacobian(p[0], p[1]);
             weights += weight[s];
-            const FrontPart front = front_part(x, ri.normal, sj.corners());
             const Vec3d y =
                 point_ff[s] > 0.0 ? uniform_point(front.view(), q[0], q[1]) : x;
             rays[s] = lcts::Ray{x.cast<float>(), (y - x).cast<float>(), 0.0f, 1.0f};
@@ -637,10 +636,13 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
     lcts::Aabb box;
     for (const InputPatch& p : patches)
         for (int i = 0; i < p.count; ++i) box.extend(p.v[std::size_t(i)]);
-    // Per leaf, its surface (empty for the light).
+    // Per leaf and per reference element, its surface (empty for the light).
     std::vector<std::string> leaf_surface(sol.elements.size());
     for (std::uint32_t id : sol.leaves())
         leaf_surface[id] = surface_of(sol.patches[sol.elements[id].patch], box);
+    std::vector<std::string> mesh_surface(n);
+    for (std::size_t k = 0; k < n; ++k)
+        mesh_surface[k] = surface_of(patches[mesh[k].patch], box);
 
     std::vector<std::string> surfaces = {"floor", "ceiling", "back", "left (red)",
                                          "right (green)"};
@@ -660,7 +662,7 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
         Vec3d mean = Vec3d::Zero(), diff = Vec3d::Zero(), sq = Vec3d::Zero();
         int count = 0;
         for (std::size_t k = 0; k < n; ++k) {
-            if (surface_of(patches[mesh[k].patch], box) != surface) continue;
+            if (mesh_surface[k] != surface) continue;
             const double a = mesh[k].area;
             const Vec3d d = hier[k] - ref.radiosity[k];
             area += a;
