@@ -17,6 +17,11 @@ namespace {
 // the boundary rays' coordinates, widened by this much, contains the computed
 // coordinate of every ray of the shaft (float error is a few ulps, 2^-23).
 constexpr float kRelMargin = 1e-5f;
+// The tighter margin for segment end points (8 ulps of the scale): a sample
+// point is computed in double and rounded once, and a segment's end is its
+// origin plus its direction, so each lies within two ulps of the hull of the
+// boundary segments' end points.
+constexpr float kEndMargin = 0x1p-20f;
 
 // Per boundary ray: the root frame and the tolerance of the traversal engine.
 struct RayInfo {
@@ -209,6 +214,10 @@ class LctsBuilder {
         const int ef = m_info[0].entry_face;
         for (int k = 0; k < 3; ++k) {
             if (ef >= 0 && k == ef / 2) continue;
+            if (ef < 0 && !m_frustum) {
+                if (!end_inside_grown_box(true, k)) return false;
+                continue;
+            }
             const Range r = point_range(true, k);
             if (!r.ok) return false;
             const float band = r.err + m_eps_max;
@@ -226,6 +235,10 @@ class LctsBuilder {
         const int xf = xp == kExitSegmentEnd ? -1 : static_cast<int>(xp - kExitRootFace);
         for (int k = 0; k < 3; ++k) {
             if (xf >= 0 && k == xf / 2) continue;
+            if (xf < 0 && !m_frustum) {
+                if (!end_inside_grown_box(false, k)) return false;
+                continue;
+            }
             const Range r = point_range(false, k);
             if (!r.ok) return false;
             const float band = r.err + m_eps_max;
@@ -237,6 +250,28 @@ class LctsBuilder {
                 if (!(ri.root.tb < ri.ray.tmax * (1.0f - 1e-4f))) return false;
         }
         return true;
+    }
+
+    // True when coordinate k of the start (`start`) or end point of every
+    // segment of the shaft lies inside the root box grown by the traversal
+    // tolerance, with the floating-point margin to spare. Such segments start
+    // (end) inside the box that root_frame clips against, so their root frame
+    // begins (ends) at the segment's own end, as the boundary segments' do,
+    // even for points on the box's faces (walls of a room).
+    bool end_inside_grown_box(bool start, int k) const {
+        const Aabb& box = m_tree.bounds();
+        float lo = kInfinity, hi = -kInfinity, scale = 0.0f;
+        for (const RayInfo& ri : m_info) {
+            const float t = start ? ri.ray.tmin : ri.ray.tmax;
+            const float v = detail::point_at(ri.ray, t)[k];
+            if (!std::isfinite(v)) return false;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+            scale = std::max({scale, std::fabs(v), std::fabs(ri.ray.org[k])});
+        }
+        scale = std::max({scale, std::fabs(box.lo[k]), std::fabs(box.hi[k])});
+        const float err = kEndMargin * scale;
+        return lo - err > box.lo[k] - m_eps_min && hi + err < box.hi[k] + m_eps_min;
     }
 
     // Range of the root entry (or exit) point's coordinate k over the shaft.
