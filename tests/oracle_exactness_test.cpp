@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
@@ -15,6 +16,7 @@
 #include <utility>
 
 #include "lcts/kdtree/kdtree.h"
+#include "lcts/lcts/lcts.h"
 #include "lcts/scene/load.h"
 #include "lcts/shaft/shaft.h"
 #include "lcts/visibility/hlcts_oracle.h"
@@ -243,42 +245,90 @@ TEST(VisibilityOracles, CornellBoxPerSegmentAndPerLink) {
                       "Cornell box");
 }
 
-// The four children of a receiver split trace each new boundary segment once:
-// the five new corners (four edge midpoints and the centre) to the source's
-// four corners, 20 segments instead of 4 × 12; the parent's own 16 segments are
-// reused (§4.2.3 case 2). Answers stay the kd oracle's.
-TEST(VisibilityOracles, SiblingsTraceSharedBoundarySegmentsOnce) {
-    const Scene scene = load_scene(test::source_dir() / "scenes" / "cornell-box.obj");
-    const KdTree tree(scene.geometry, KdBuildParams::standard());
-    std::vector<std::uint32_t> quads;
-    for (std::uint32_t p = 0; p < scene.geometry.size(); ++p)
-        if (scene.geometry.type(p) == PrimType::Polygon &&
-            scene.geometry.polygon(p).count == 4)
-            quads.push_back(p);
-    ASSERT_GE(quads.size(), 2u);
-    const KdOracle kd(tree);
-    const HlctsOracle hlcts(tree);
-    const auto r = scene.geometry.polygon_vertices(quads[0]);
-    const auto s = scene.geometry.polygon_vertices(quads[1]);
-    VisibilityQuery q;
-    q.receiver = {r, quads[0]};
-    q.source = {s, quads[1]};
-    q.samples = 16;
-    OracleCounters parent_counters;
-    const VisibilityAnswer parent = hlcts.query(q, parent_counters);
-    EXPECT_EQ(parent_counters.boundary_rays, 16u);
-    OracleCounters children;
-    for (int child = 0; child < 4; ++child) {
-        const Quad rc = quadrant(r, child);
-        VisibilityQuery cq = q;
-        cq.receiver = {rc, quads[0]};
-        cq.seed = static_cast<std::uint64_t>(child) + 1;
-        OracleCounters c;
-        const float expected = kd.query(cq, c).visibility;
-        cq.parent = parent.state.get();
-        EXPECT_EQ(hlcts.query(cq, children).visibility, expected) << "child " << child;
+// The boundary segments of a link, every corner of r to every corner of s.
+std::vector<Ray> corner_segments(std::span<const Vec3> r, std::span<const Vec3> s) {
+    std::vector<Ray> rays;
+    for (const Vec3& a : r)
+        for (const Vec3& b : s) rays.push_back(Ray{a, b - a, 0.0f, 1.0f});
+    return rays;
+}
+
+// The two cuts have the same entries: cells, planes and kinds, in order.
+void expect_same_cut(const Lcts& a, const Lcts& b, const char* what) {
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const LctsEntry &x = a.entries()[i], &y = b.entries()[i];
+        EXPECT_EQ(x.node, y.node) << what << ", entry " << i;
+        EXPECT_EQ(x.last, y.last) << what << ", entry " << i;
+        EXPECT_EQ(x.entry_plane, y.entry_plane) << what << ", entry " << i;
+        EXPECT_EQ(x.exit_plane, y.exit_plane) << what << ", entry " << i;
+        EXPECT_EQ(x.last_entry_plane, y.last_entry_plane) << what << ", entry " << i;
+        EXPECT_EQ(x.leaf, y.leaf) << what << ", entry " << i;
+        EXPECT_EQ(x.empty, y.empty) << what << ", entry " << i;
     }
-    EXPECT_EQ(children.boundary_rays, 20u);
+    EXPECT_EQ(a.initial_leaves(), b.initial_leaves()) << what;
+}
+
+// Lcts::build_segments, which takes the boundary segments down the tree
+// together and records nothing, makes the paper's cut: the one Lcts::build
+// matches from the segments' recorded traversal trees, for links and for
+// their children refined from the parent's cut (§4.2.3), whose histories are
+// recorded from that cut. Pairs of the Cornell box's and a room's quads, whole
+// and as edge elements; most cuts must descend below the root.
+TEST(VisibilityOracles, BoundarySegmentsTakenTogetherGiveThePapersCut) {
+    const auto room = std::filesystem::temp_directory_path() / "lcts_cut_room.obj";
+    scenes::write_room({30, 2}, room);
+    for (const auto& path : {test::source_dir() / "scenes" / "cornell-box.obj",
+                             std::filesystem::path(room)}) {
+        const Scene scene = load_scene(path);
+        const Geometry& g = scene.geometry;
+        const KdTree tree(g, KdBuildParams::standard());
+        std::vector<std::uint32_t> quads;
+        for (std::uint32_t p = 0; p < g.size(); ++p)
+            if (g.type(p) == PrimType::Polygon && g.polygon(p).count == 4)
+                quads.push_back(p);
+        std::mt19937 rng(7);
+        const LctsFlags flags;
+        int links = 0, descended = 0;
+        for (int i = 0; i < 300; ++i) {
+            const std::uint32_t a = quads[rng() % quads.size()],
+                                b = quads[rng() % quads.size()];
+            if (a == b) continue;
+            const Quad r = edge_element(g.polygon_vertices(a), rng);
+            const Quad s = edge_element(g.polygon_vertices(b), rng);
+            const std::vector<Ray> rays = corner_segments(r, s);
+            std::vector<std::unique_ptr<TraversalTree>> trees;
+            std::vector<HistoryRef> histories;
+            TraversalCounters tc;
+            for (const Ray& ray : rays) {
+                trees.push_back(std::make_unique<TraversalTree>());
+                record_traversal(tree, ray, RecordMode::FullSegment, *trees.back(), tc);
+                histories.push_back({trees.back().get(), -1});
+            }
+            const Lcts recorded = Lcts::build(tree, rays, histories, nullptr, flags);
+            const Lcts together = Lcts::build_segments(tree, rays, nullptr, flags, tc);
+            expect_same_cut(recorded, together, "link");
+            ++links;
+            descended += !together.trivial();
+            for (int child = 0; child < 4; ++child) {
+                const std::vector<Ray> child_rays =
+                    corner_segments(quadrant(r, child), quadrant(s, 3 - child));
+                std::vector<std::unique_ptr<TraversalTree>> child_trees;
+                std::vector<HistoryRef> child_histories;
+                for (const Ray& ray : child_rays) {
+                    child_trees.push_back(std::make_unique<TraversalTree>());
+                    record_lcts_segment(tree, ray, recorded, *child_trees.back(), tc);
+                    child_histories.push_back({child_trees.back().get(), -1});
+                }
+                expect_same_cut(
+                    Lcts::build(tree, child_rays, child_histories, &recorded, flags),
+                    Lcts::build_segments(tree, child_rays, &together, flags, tc),
+                    "child");
+            }
+        }
+        EXPECT_GT(links, 250) << path;
+        EXPECT_GT(descended, links / 2) << path;
+    }
 }
 
 TEST(VisibilityOracles, ClutteredRoomPerSegmentAndPerLink) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -72,40 +73,48 @@ std::size_t Lcts::leaf_entries() const {
 
 class LctsBuilder {
   public:
+    // With `histories` empty the cut is built in lockstep (build_segments).
     LctsBuilder(const KdTree& tree, std::span<const Ray> rays,
                 std::span<const HistoryRef> histories, const Lcts* parent,
-                const LctsFlags& flags)
+                const LctsFlags& flags, TraversalCounters* lockstep_counters = nullptr)
         : m_tree(tree),
           m_flags(flags),
           m_parent(parent),
-          m_n(static_cast<int>(rays.size())) {
+          m_n(static_cast<int>(rays.size())),
+          m_lockstep(lockstep_counters) {
         if (rays.empty() || rays.size() > kMaxBoundaryRays)
             throw std::invalid_argument("Lcts::build: need 1 to " +
                                         std::to_string(kMaxBoundaryRays) +
                                         " boundary rays");
-        if (histories.size() != rays.size())
+        if (!m_lockstep && histories.size() != rays.size())
             throw std::invalid_argument("Lcts::build: one history per boundary ray");
-        m_hist.resize(rays.size());
-        m_slot.resize(rays.size());
         m_info.resize(rays.size());
         for (std::size_t j = 0; j < rays.size(); ++j) {
-            if (!histories[j].history)
-                throw std::invalid_argument("Lcts::build: null history");
-            m_hist[j] = histories[j].history;
-            m_slot[j] = histories[j].parent_slot;
-            if (m_slot[j] >= 0 && (!parent || m_slot[j] >= parent->arity()))
-                throw std::invalid_argument("Lcts::build: parent slot without parent");
             RayInfo& ri = m_info[j];
             ri.ray = rays[j];
             ri.in_box = detail::root_frame(tree, ri.ray, ri.root, ri.entry_face);
             ri.eps = detail::make_tolerance(tree, ri.ray).eps;
         }
+        if (!m_lockstep) {
+            m_hist.resize(rays.size());
+            m_slot.resize(rays.size());
+            for (std::size_t j = 0; j < rays.size(); ++j) {
+                if (!histories[j].history)
+                    throw std::invalid_argument("Lcts::build: null history");
+                m_hist[j] = histories[j].history;
+                m_slot[j] = histories[j].parent_slot;
+                if (m_slot[j] >= 0 && (!parent || m_slot[j] >= parent->arity()))
+                    throw std::invalid_argument(
+                        "Lcts::build: parent slot without parent");
+            }
+        }
         analyse_shaft();
-        m_out.m_n = m_n;
+        m_out.m_n = m_lockstep ? 0 : m_n;
         m_out.m_histories.assign(m_hist.begin(), m_hist.end());
     }
 
     Lcts build() {
+        if (m_lockstep) return build_lockstep();
         std::array<std::uint32_t, kMaxBoundaryRays> ptr{};
         if (!m_parent) {
             for (int j = 0; j < m_n; ++j)
@@ -156,6 +165,10 @@ class LctsBuilder {
     Vec3 m_dlo, m_dhi;       // direction range per axis (unit directions of the cone)
     bool m_root_ok = false;
     float m_eps_min = 0.0f, m_eps_max = 0.0f;
+    // Lockstep construction: the counters it adds its steps to, and the frames
+    // of the boundary segments, m_n per node on the current path.
+    TraversalCounters* m_lockstep = nullptr;
+    std::vector<detail::Frame> m_frames;
 
     std::uint32_t root_entry_plane() const {
         const int f = m_info[0].entry_face;
@@ -420,6 +433,114 @@ class LctsBuilder {
         }
     }
 
+    // build_segments: TA_B^rec's decisions of all boundary segments taken
+    // together, node by node, from their frames; nothing is recorded.
+    Lcts build_lockstep() {
+        const bool all_in = std::all_of(m_info.begin(), m_info.end(),
+                                        [](const RayInfo& ri) { return ri.in_box; });
+        m_frames.resize(static_cast<std::size_t>(m_n));
+        if (!m_parent) {
+            for (int j = 0; j < m_n; ++j) m_frames[j] = m_info[j].root;
+            const std::uint32_t entry = m_root_ok
+                                            ? root_entry_plane()
+                                            : static_cast<std::uint32_t>(kExitSegmentEnd);
+            const std::uint32_t exit = m_root_ok
+                                           ? m_info[0].root.exit_plane
+                                           : static_cast<std::uint32_t>(kExitSegmentEnd);
+            walk(KdTree::root(), entry, exit, 0, m_root_ok);
+        } else {
+            const std::size_t copy =
+                m_flags.initial_leaf_sequence ? m_parent->initial_leaves() : 0;
+            for (std::size_t i = 0; i < m_parent->size(); ++i) {
+                const LctsEntry& pe = m_parent->entries()[i];
+                if (i < copy || pe.leaf || !all_in) {
+                    emit_entry(pe, nullptr);
+                    continue;
+                }
+                // Each segment's frame in the entry's cell, as traversal from
+                // the cut starts it
+                for (int j = 0; j < m_n; ++j) {
+                    const RayInfo& ri = m_info[j];
+                    detail::Frame& f = m_frames[j];
+                    f.node = pe.node;
+                    detail::plane_crossing(m_tree, ri.ray, ri.root, ri.eps,
+                                           pe.entry_plane, true, f.ta, f.a);
+                    detail::plane_crossing(m_tree, ri.ray, ri.root, ri.eps, pe.exit_plane,
+                                           false, f.tb, f.b);
+                    f.exit_plane = pe.exit_plane;
+                }
+                walk(pe.node, pe.entry_plane, pe.exit_plane, 0, true);
+            }
+        }
+        finish();
+        return std::move(m_out);
+    }
+
+    // dfs in lockstep: the segments' frames in `node`'s cell are
+    // m_frames[at, at + m_n).
+    void walk(std::uint32_t node, std::uint32_t entry, std::uint32_t exit, std::size_t at,
+              bool may_descend) {
+        const KdNode& nd = m_tree.node(node);
+        std::optional<TraversalDecision> d;
+        if (may_descend && !nd.is_leaf()) d = common_decision(node, entry, exit, at);
+        if (!d) {
+            LctsEntry e;
+            e.node = e.last = node;
+            e.entry_plane = e.last_entry_plane = entry;
+            e.exit_plane = exit;
+            e.leaf = nd.is_leaf();
+            e.empty = e.leaf && nd.leaf_count() == 0;
+            emit_entry(e, nullptr);
+            return;
+        }
+        if (*d == TraversalDecision::Left || *d == TraversalDecision::Right) {
+            walk(m_frames[at].node, entry, exit, at, true);
+            return;
+        }
+        const std::size_t far_at = m_frames.size();
+        m_frames.resize(far_at + static_cast<std::size_t>(m_n));
+        for (int j = 0; j < m_n; ++j)
+            detail::step_into_children(m_tree, m_info[j].ray, m_info[j].eps, node,
+                                       m_frames[at + j], m_frames[far_at + j]);
+        walk(m_frames[at].node, entry, node, at, true);
+        walk(m_frames[far_at].node, node, exit, far_at, true);
+        m_frames.resize(far_at);
+    }
+
+    // The decision every segment takes at interior `node`, robustly (agree),
+    // with the one-child frames already moved to the child; nullopt when the
+    // segments differ or the decision cannot be proven for the whole shaft.
+    std::optional<TraversalDecision> common_decision(std::uint32_t node,
+                                                     std::uint32_t entry,
+                                                     std::uint32_t exit, std::size_t at) {
+        m_lockstep->steps += static_cast<std::uint64_t>(m_n);
+        const KdNode& nd = m_tree.node(node);
+        const int k = nd.axis();
+        const float s = nd.split();
+        if (robust_side(plane_range(entry, true, k), s) == 2) return std::nullopt;
+        if (robust_side(plane_range(exit, false, k), s) == 2) return std::nullopt;
+        std::optional<TraversalDecision> d;
+        for (int j = 0; j < m_n; ++j) {
+            const detail::Frame& f = m_frames[at + j];
+            const float da = f.a[k] - s, db = f.b[k] - s, eps = m_info[j].eps;
+            const bool one = std::fabs(da) > eps && std::fabs(db) > eps &&
+                             ((da < 0.0f) == (db < 0.0f));
+            const TraversalDecision dj =
+                one ? (da < 0.0f ? TraversalDecision::Left : TraversalDecision::Right)
+                    : (m_info[j].ray.dir[k] >= 0.0f ? TraversalDecision::LeftRight
+                                                    : TraversalDecision::RightLeft);
+            if (d && dj != *d) return std::nullopt;
+            d = dj;
+        }
+        if (*d == TraversalDecision::Left || *d == TraversalDecision::Right) {
+            detail::Frame unused;
+            for (int j = 0; j < m_n; ++j)
+                detail::step_into_children(m_tree, m_info[j].ray, m_info[j].eps, node,
+                                           m_frames[at + j], unused);
+        }
+        return d;
+    }
+
     void dfs_from_parent(const LctsEntry& pe, const std::uint32_t* ptr) {
         if (pe.leaf) {
             emit_entry(pe, ptr);
@@ -440,7 +561,7 @@ class LctsBuilder {
         }
         LctsEntry e = in;
         e.ptr = static_cast<std::uint32_t>(m_out.m_ptrs.size());
-        m_out.m_ptrs.insert(m_out.m_ptrs.end(), ptr, ptr + m_n);
+        if (ptr) m_out.m_ptrs.insert(m_out.m_ptrs.end(), ptr, ptr + m_n);
         es.push_back(e);
     }
 
@@ -449,7 +570,7 @@ class LctsBuilder {
         std::size_t k = 0;
         while (k < es.size() && es[k].leaf) ++k;
         m_out.m_initial_leaves = k;
-        if (m_flags.termination_object) find_termination_object();
+        if (m_flags.termination_object && !m_lockstep) find_termination_object();
     }
 
     // §4.3.2: conditions 1, 2 and 3 (3a/3b with unification).
@@ -482,6 +603,13 @@ Lcts Lcts::build(const KdTree& tree, std::span<const Ray> rays,
                  std::span<const HistoryRef> histories, const Lcts* parent,
                  const LctsFlags& flags) {
     LctsBuilder b(tree, rays, histories, parent, flags);
+    return b.build();
+}
+
+Lcts Lcts::build_segments(const KdTree& tree, std::span<const Ray> rays,
+                          const Lcts* parent, const LctsFlags& flags,
+                          TraversalCounters& counters) {
+    LctsBuilder b(tree, rays, {}, parent, flags, &counters);
     return b.build();
 }
 

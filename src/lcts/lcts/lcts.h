@@ -87,9 +87,23 @@ class Lcts {
                       std::span<const HistoryRef> histories, const Lcts* parent,
                       const LctsFlags& flags);
 
+    /// The cut `build` makes from FullSegment histories of `rays`, made without
+    /// recording them: every boundary segment's TA_B^rec decisions are taken
+    /// together, node by node, and only down to the cut, which is as far as the
+    /// constrained search of §4.2.2 reads the histories. With a parent (a cut
+    /// of an enclosing shaft made by build_segments) the segments start from
+    /// the parent's entries as traversal from a cut starts them (§4.2.3).
+    /// Adds one step per segment and node decided to `counters`. The result
+    /// holds no history pointers (arity 0). Throws std::invalid_argument when
+    /// n is out of range.
+    static Lcts build_segments(const KdTree& tree, std::span<const Ray> rays,
+                               const Lcts* parent, const LctsFlags& flags,
+                               TraversalCounters& counters);
+
     std::span<const LctsEntry> entries() const { return m_entries; }
     std::size_t size() const { return m_entries.size(); }
-    /// Number of boundary rays (history pointers per entry).
+    /// History pointers per entry: the number of boundary rays, 0 for a cut
+    /// made by build_segments.
     int arity() const { return m_n; }
     /// The boundary rays' histories, in build order.
     std::span<const TraversalTree* const> histories() const { return m_histories; }

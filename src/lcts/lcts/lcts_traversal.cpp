@@ -30,20 +30,9 @@ struct CutRay {
         return true;
     }
 
-    // Parameter and point of plane p as an entry's entry or exit, as TA_B^rec
-    // computes them: a split plane is entered where the ray enters the plane's
-    // eps-slab and left where it leaves it.
+    // Parameter and point of plane p as an entry's entry or exit.
     void at(std::uint32_t p, bool entry, float& t, Vec3& pt) const {
-        if (!is_kd_plane(p)) {
-            t = entry ? root.ta : root.tb;
-            pt = entry ? root.a : root.b;
-            return;
-        }
-        const KdNode& nd = tree.node(p);
-        const int k = nd.axis();
-        const detail::SlabInterval slab = detail::plane_slab(ray, k, nd.split(), tol.eps);
-        t = entry ? slab.lo : slab.hi;
-        pt = detail::point_on_plane(ray, t, k, nd.split());
+        detail::plane_crossing(tree, ray, root, tol.eps, p, entry, t, pt);
     }
 };
 

@@ -129,6 +129,26 @@ inline bool root_frame(const KdTree& tree, const Ray& ray, Frame& f, int& entry_
     return root_frame(tree, ray, make_tolerance(tree, ray).eps, f, entry_face);
 }
 
+/// Parameter `t` and point `p` where `ray` enters (`entry`) or leaves plane
+/// code `plane` as the entry or exit of a cut entry, as TA_B^rec computes them:
+/// a split plane is entered where the ray enters the plane's eps-slab and left
+/// where it leaves it; a root face or the segment's end is the ray's root frame
+/// `root`.
+inline void plane_crossing(const KdTree& tree, const Ray& ray, const Frame& root,
+                           float eps, std::uint32_t plane, bool entry, float& t,
+                           Vec3& p) {
+    if (!is_kd_plane(plane)) {
+        t = entry ? root.ta : root.tb;
+        p = entry ? root.a : root.b;
+        return;
+    }
+    const KdNode& nd = tree.node(plane);
+    const int k = nd.axis();
+    const SlabInterval slab = plane_slab(ray, k, nd.split(), eps);
+    t = entry ? slab.lo : slab.hi;
+    p = point_on_plane(ray, t, k, nd.split());
+}
+
 // ---------------------------------------------------------------------------
 // Leaf visitors. leaf() tests a leaf's primitives and returns true to stop the
 // whole query; stop_before(t) is asked before a stack entry entered at t.
@@ -246,6 +266,43 @@ struct TreeRecorder {
 // leaves that slab, the far child from where it enters it, so a ray running
 // within rounding of the plane (dir[k] tiny or 0) gives both children the
 // whole stretch it spends there.
+/// One step of TA_B^rec (traverse_stack) at interior node `n` for the frame
+/// `f` of `ray` in n's cell, with tolerance `eps`. One child (Left, Right): f
+/// becomes that child's frame. Both children (LeftRight, RightLeft): `far`
+/// gets the far child's frame and f the near child's, which leaves the cell
+/// through n's split plane (unless the ray runs parallel to it). Sets the
+/// frames' nodes; leaves their records alone.
+inline TraversalDecision step_into_children(const KdTree& tree, const Ray& ray, float eps,
+                                            std::uint32_t n, Frame& f, Frame& far) {
+    const KdNode& node = tree.node(n);
+    const int k = node.axis();
+    const float s = node.split();
+    const float da = f.a[k] - s, db = f.b[k] - s;
+    const bool a_on = std::fabs(da) <= eps, b_on = std::fabs(db) <= eps;
+    const std::uint32_t left = n + 1, right = node.right_child();
+    if (!a_on && !b_on && ((da < 0.0f) == (db < 0.0f))) {
+        const bool go_left = da < 0.0f;
+        f.node = go_left ? left : right;
+        return go_left ? TraversalDecision::Left : TraversalDecision::Right;
+    }
+    // Both children: the near one (the side the ray comes from) first
+    const bool near_left = ray.dir[k] >= 0.0f;
+    far = f;
+    far.node = near_left ? right : left;
+    f.node = near_left ? left : right;
+    if (ray.dir[k] != 0.0f) {
+        // Far entry and near exit: the slab's ends, clamped into the cell's
+        // interval
+        const SlabInterval slab = plane_slab(ray, k, s, eps);
+        far.ta = std::min(std::max(slab.lo, f.ta), f.tb);
+        far.a = point_on_plane(ray, far.ta, k, s);
+        f.tb = std::min(std::max(slab.hi, f.ta), f.tb);
+        f.b = point_on_plane(ray, f.tb, k, s);
+        f.exit_plane = n;
+    }
+    return near_left ? TraversalDecision::LeftRight : TraversalDecision::RightLeft;
+}
+
 template <class Visitor, class Recorder>
 void traverse_stack(const KdTree& tree, const Ray& ray, const Tolerance& tol,
                     std::vector<Frame>& stack, Visitor& vis, Recorder& rec,
@@ -270,44 +327,16 @@ void traverse_stack(const KdTree& tree, const Ray& ray, const Tolerance& tol,
                 break;
             }
             ++c.interior_steps;
-            const int k = node.axis();
-            const float s = node.split();
-            const float da = f.a[k] - s, db = f.b[k] - s;
-            const bool a_on = std::fabs(da) <= eps, b_on = std::fabs(db) <= eps;
-            const std::uint32_t left = n + 1, right = node.right_child();
-            if (!a_on && !b_on && ((da < 0.0f) == (db < 0.0f))) {
-                // One child only
-                const bool go_left = da < 0.0f;
-                rec.decide(f.rec,
-                           go_left ? TraversalDecision::Left : TraversalDecision::Right);
-                n = go_left ? left : right;
-                f.rec = rec.child(f.rec, 0, n, f.exit_plane);
-                continue;
+            const std::uint32_t parent_rec = f.rec, parent_exit = f.exit_plane;
+            Frame g;
+            const TraversalDecision d = step_into_children(tree, ray, eps, n, f, g);
+            rec.decide(parent_rec, d);
+            if (d == TraversalDecision::LeftRight || d == TraversalDecision::RightLeft) {
+                g.rec = rec.child(parent_rec, 1, g.node, parent_exit);
+                stack.push_back(g);
             }
-            // Both children: the near one (the side the ray comes from) first
-            const bool near_left = ray.dir[k] >= 0.0f;
-            const std::uint32_t near = near_left ? left : right;
-            const std::uint32_t far = near_left ? right : left;
-            rec.decide(f.rec, near_left ? TraversalDecision::LeftRight
-                                        : TraversalDecision::RightLeft);
-            Frame g = f;
-            g.node = far;
-            g.rec = rec.child(f.rec, 1, far, f.exit_plane);
-            std::uint32_t near_exit = f.exit_plane;
-            if (ray.dir[k] != 0.0f) {
-                // Far entry and near exit: the slab's ends, clamped into the cell's
-                // interval
-                const SlabInterval slab = plane_slab(ray, k, s, eps);
-                g.ta = std::min(std::max(slab.lo, f.ta), f.tb);
-                g.a = point_on_plane(ray, g.ta, k, s);
-                f.tb = std::min(std::max(slab.hi, f.ta), f.tb);
-                f.b = point_on_plane(ray, f.tb, k, s);
-                near_exit = n;
-            }
-            stack.push_back(g);
-            n = near;
-            f.rec = rec.child(f.rec, 0, n, near_exit);
-            f.exit_plane = near_exit;
+            n = f.node;
+            f.rec = rec.child(parent_rec, 0, n, f.exit_plane);
         }
     }
 }

@@ -1,51 +1,14 @@
 #include "lcts/visibility/hlcts_oracle.h"
 
 #include <algorithm>
+#include <array>
 
 #include "lcts/traverse/traverse.h"
 
 namespace lcts {
-namespace {
-
-// Index of `p` among `corners` (exact equality: a child element shares the
-// very same float corner with its parent), or -1.
-int corner_index(const std::vector<Vec3>& corners, const Vec3& p) {
-    for (std::size_t i = 0; i < corners.size(); ++i)
-        if (corners[i] == p) return static_cast<int>(i);
-    return -1;
-}
-
-std::size_t tree_bytes(const TraversalTree& t) {
-    return sizeof(TraversalTree) + t.nodes.size() * sizeof(TraversalTreeNode) +
-           (t.roots.size() + t.leaves.size()) * sizeof(std::uint32_t);
-}
-
-// The history of `ray` (from r to s) traced from `parent`'s cut: the one a
-// sibling traced already, else traced now and kept in the parent. Adds a
-// newly traced segment's work to `tc`, `boundary_rays` and `bytes`.
-const TraversalTree& child_segment(const KdTree& tree, const HlctsState& parent,
-                                   const Ray& ray, const Vec3& r, const Vec3& s,
-                                   TraversalCounters& tc, std::uint64_t& boundary_rays,
-                                   std::uint64_t& bytes) {
-    const std::lock_guard lock(parent.children_mutex);
-    for (const ChildSegment& c : parent.child_segments)
-        if (c.receiver == r && c.source == s) return *c.history;
-    auto history = std::make_unique<TraversalTree>();
-    record_lcts_segment(tree, ray, parent.cut, *history, tc);
-    ++boundary_rays;
-    bytes += sizeof(ChildSegment) + tree_bytes(*history);
-    parent.child_segments.push_back({r, s, std::move(history)});
-    return *parent.child_segments.back().history;
-}
-
-}  // namespace
 
 std::size_t HlctsState::bytes() const {
-    std::size_t b = sizeof(*this) + (receiver.size() + source.size()) * sizeof(Vec3) +
-                    rays.size() * sizeof(Ray);
-    for (const auto& t : traced) b += tree_bytes(*t);
-    b += cut.size() * (sizeof(LctsEntry) + cut.arity() * sizeof(std::uint32_t));
-    return b;
+    return sizeof(*this) + cut.size() * sizeof(LctsEntry);
 }
 
 HlctsOracle::HlctsOracle(const KdTree& tree, const LctsFlags& flags)
@@ -65,50 +28,21 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(std::span<const Vec3> recei
                                                      const HlctsState* parent,
                                                      OracleCounters& counters) const {
     auto state = std::make_shared<HlctsState>();
-    state->receiver.assign(receiver.begin(), receiver.end());
-    state->source.assign(source.begin(), source.end());
-    const std::size_t n = state->receiver.size() * state->source.size();
-    if (n > kMaxBoundaryRays) {
+    const std::size_t n = receiver.size() * source.size();
+    if (n == 0 || n > kMaxBoundaryRays) {
         state->cut = Lcts::root_cut();  // plain TA_B^rec for such links
         return state;
     }
-    if (parent != nullptr) state->parent = parent->shared_from_this();
-
+    std::array<Ray, kMaxBoundaryRays> rays;
+    std::size_t i = 0;
+    for (const Vec3& r : receiver)
+        for (const Vec3& s : source) rays[i++] = Ray{r, s - r, 0.0f, 1.0f};
     TraversalCounters tc;
-    std::uint64_t boundary_rays = 0, child_segment_bytes = 0;
-    std::vector<HistoryRef> histories;
-    for (const Vec3& r : state->receiver) {
-        for (const Vec3& s : state->source) {
-            const Ray ray{r, s - r, 0.0f, 1.0f};
-            state->rays.push_back(ray);
-            // §4.2.3 case 2: a boundary segment of the parent keeps its history.
-            if (parent != nullptr) {
-                const int i = corner_index(parent->receiver, r);
-                const int j = corner_index(parent->source, s);
-                if (i >= 0 && j >= 0) {
-                    const int slot = i * static_cast<int>(parent->source.size()) + j;
-                    histories.push_back({parent->cut.histories()[slot], slot});
-                    continue;
-                }
-            }
-            if (parent != nullptr) {
-                histories.push_back({&child_segment(*m_tree, *parent, ray, r, s, tc,
-                                                    boundary_rays, child_segment_bytes),
-                                     -1});
-                continue;
-            }
-            auto history = std::make_unique<TraversalTree>();
-            record_traversal(*m_tree, ray, RecordMode::FullSegment, *history, tc);
-            ++boundary_rays;
-            histories.push_back({history.get(), -1});
-            state->traced.push_back(std::move(history));
-        }
-    }
-    state->cut = Lcts::build(*m_tree, state->rays, histories,
-                             parent != nullptr ? &parent->cut : nullptr, m_flags);
-    counters.boundary_rays += boundary_rays;
+    state->cut =
+        Lcts::build_segments(*m_tree, std::span(rays.data(), n),
+                             parent != nullptr ? &parent->cut : nullptr, m_flags, tc);
+    counters.boundary_rays += n;
     counters.construction_steps += tc.steps;
-    counters.state_bytes += child_segment_bytes;
     return state;
 }
 

@@ -1,50 +1,27 @@
 #pragma once
 // Patch-to-patch visibility from an HLCTS (Havran & Bittner 2000, §4.2, §5.1):
 // the boundary segments of a link's shaft (every vertex of one polygon to every
-// vertex of the other) are traced over their full length with traversal trees,
-// matched into the cut of the kd-tree where their decisions stop agreeing, and
-// the link's sample segments traverse from that cut. A refined link builds its
-// cut from its parent's (§4.2.3): boundary segments it shares with the parent
-// keep the parent's histories (case 2), new ones are traced from the parent's
-// cut once and shared by all children of that parent (siblings meet at edge
-// midpoints and centres, so most of their new boundary segments coincide). The
-// answers are exactly the kd oracle's.
+// vertex of the other) are taken down the kd-tree together, decision by
+// decision, until their TA_B^rec decisions stop agreeing (Lcts::build_segments:
+// the paper's cut, with no traversal tree recorded), and the link's sample
+// segments traverse from that cut. A refined link builds its cut from its
+// parent's (§4.2.3), its boundary segments starting at the parent's entries.
+// The answers are exactly the kd oracle's.
 
 #include <memory>
-#include <mutex>
 #include <vector>
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/lcts/lcts.h"
-#include "lcts/traverse/traversal_tree.h"
 #include "lcts/visibility/oracle.h"
 
 namespace lcts {
 
-/// A boundary segment traced from a link's cut for its children (§4.2.3 case 1).
-struct ChildSegment {
-    Vec3 receiver, source;  ///< the segment's end points
-    std::unique_ptr<TraversalTree> history;
-};
-
-/// A link's HLCTS with the boundary-segment histories it was built from.
-/// Keeps its parent alive: histories shared with the parent stay valid while
-/// this link may still be refined.
-struct HlctsState final : OracleState, std::enable_shared_from_this<HlctsState> {
-    std::shared_ptr<const HlctsState> parent;
-    std::vector<Vec3> receiver, source;  ///< the link's polygon (or box) corners
-    std::vector<Ray> rays;               ///< boundary segments, receiver-major
-    std::vector<std::unique_ptr<TraversalTree>> traced;  ///< histories from the root
+/// A link's HLCTS: all a refined link needs of it is the cut.
+struct HlctsState final : OracleState {
     Lcts cut;
 
-    /// Segments traced from `cut` for children of this link, each once: the
-    /// one part that grows after construction (under `children_mutex`; entries
-    /// are never removed, so children may keep pointers to their histories).
-    mutable std::vector<ChildSegment> child_segments;
-    mutable std::mutex children_mutex;
-
-    /// Heap bytes of the construction (not counting the parent or the
-    /// segments traced later for children).
+    /// Heap bytes of the state.
     std::size_t bytes() const;
 };
 
