@@ -81,12 +81,14 @@ struct Oracles {
           shaft_box(tree, ShaftKind::Box),
           shaft_poly(tree, ShaftKind::Polygon),
           hlcts(tree),
-          hlcts_plain(tree, LctsFlags{false, false, false}) {}
+          hlcts_plain(tree, LctsFlags{false, false, false}, false) {}
     const Geometry* brute;
     KdOracle kd;
     KdOracle rope;
     ShaftOracle shaft_box, shaft_poly;
-    HlctsOracle hlcts, hlcts_plain;  // with and without the §4.3 improvements
+    // With the §4.3 improvements; without them, and with the packet walk's
+    // scalar path.
+    HlctsOracle hlcts, hlcts_plain;
 };
 
 // Compares all oracles on the link receiver ← source and on its four children

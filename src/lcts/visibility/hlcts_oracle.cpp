@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "lcts/lcts/cut_packets.h"
 #include "lcts/traverse/traverse.h"
 
 namespace lcts {
@@ -11,8 +12,8 @@ std::size_t HlctsState::bytes() const {
     return sizeof(*this) + cut.size() * sizeof(LctsEntry);
 }
 
-HlctsOracle::HlctsOracle(const KdTree& tree, const LctsFlags& flags)
-    : m_tree(&tree), m_flags(flags) {
+HlctsOracle::HlctsOracle(const KdTree& tree, const LctsFlags& flags, bool simd)
+    : m_tree(&tree), m_flags(flags), m_simd(simd) {
     m_flags.termination_object = false;
 }
 
@@ -70,23 +71,16 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
         ++counters.links_without_rays;
         return answer;
     }
-    answer.visibility = cast_link_segments(
-        q, counters,
-        [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
-            return any_hit_lcts(*m_tree, ray, state->cut, tc, ignore);
-        });
+    const LinkSamples s = link_samples(q);
+    const IgnorePrims ignore = ignored_primitives(q);
+    cast_from_cut(state->cut, s.segments, std::span(&ignore, 1), s.blocked, counters);
+    answer.visibility = weighted_visibility(s.weight, s.blocked);
     return answer;
 }
 
 void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
                                 OracleCounters& counters) const {
     const Aabb::Corners r = q.receiver_box.corners(), s = q.source_box.corners();
-    // A cut costs a full traversal per boundary segment and has no children
-    // to serve: built only where it needs fewer traversals than it saves.
-    if (r.count * s.count >= q.segments.size()) {
-        trace_volume_segments(*m_tree, q, blocked, counters);
-        return;
-    }
     const std::shared_ptr<const HlctsState> state =
         build(r.view(), s.view(), nullptr, counters);
     counters.state_entries += state->cut.size();
@@ -97,11 +91,19 @@ void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> bl
         std::fill_n(blocked.begin(), q.segments.size(), std::uint8_t{0});
         return;
     }
-    cast_volume_segments(
-        q, blocked, counters,
-        [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
-            return any_hit_lcts(*m_tree, ray, state->cut, tc, ignore);
-        });
+    ++counters.links;
+    cast_from_cut(state->cut, q.segments, q.ignore, blocked, counters);
+}
+
+void HlctsOracle::cast_from_cut(const Lcts& cut, std::span<const Ray> segments,
+                                std::span<const IgnorePrims> ignore,
+                                std::span<std::uint8_t> blocked,
+                                OracleCounters& counters) const {
+    TraversalCounters tc;
+    any_hit_packets_from_cut(*m_tree, cut, segments, ignore, blocked, tc, m_simd);
+    counters.rays += tc.rays;
+    counters.traversal_steps += tc.steps;
+    counters.intersections += tc.intersections;
 }
 
 std::optional<OracleDetail> HlctsOracle::describe(const OracleState* state) const {

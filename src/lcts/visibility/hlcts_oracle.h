@@ -4,7 +4,8 @@
 // vertex of the other) are taken down the kd-tree together, decision by
 // decision, until their TA_B^rec decisions stop agreeing (Lcts::build_segments:
 // the paper's cut, with no traversal tree recorded), and the link's sample
-// segments traverse from that cut. A refined link builds its cut from its
+// segments walk that cut together, in packets tested by the exact packet
+// kernel. A refined link builds its cut from its
 // parent's (§4.2.3), its boundary segments starting at the parent's entries.
 // The answers are exactly the kd oracle's.
 
@@ -29,22 +30,22 @@ class HlctsOracle final : public VisibilityOracle {
   public:
     /// Uses `tree` (not owned; must outlive the oracle). `flags` selects the
     /// §4.3 improvements (the termination object never applies: it needs a
-    /// common eye).
-    explicit HlctsOracle(const KdTree& tree, const LctsFlags& flags = {});
+    /// common eye). `simd` false makes the packet walk take its scalar path,
+    /// the one of CPUs without AVX2 (for tests).
+    explicit HlctsOracle(const KdTree& tree, const LctsFlags& flags = {},
+                         bool simd = true);
 
     VisibilityMethod method() const override { return VisibilityMethod::Hlcts; }
     /// Builds the link's HLCTS (refined from query.parent when it is an
     /// HlctsState of an enclosing link); a cut whose cells hold nothing but the
-    /// link's two patches means fully visible without casting; otherwise every
-    /// sample segment traverses from the cut.
+    /// link's two patches means fully visible without casting; otherwise the
+    /// sample segments walk the cut together (any_hit_packets_from_cut).
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
     /// The cut of the shaft spanned by the segments between the two boxes'
-    /// corners, built when they are fewer than the query's segments (and at
-    /// most kMaxBoundaryRays); a cut whose cells hold nothing but primitives
-    /// every segment ignores means no segment is blocked, otherwise each segment
-    /// traverses from the cut. With as many corner pairs as segments or more, each
-    /// segment is traced from the root.
+    /// corners; a cut whose cells hold nothing but primitives every segment
+    /// ignores means no segment is blocked, otherwise the segments walk the
+    /// cut together (any_hit_packets_from_cut).
     void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
                        OracleCounters& counters) const override;
     /// The cut's entries as cells, in cut order.
@@ -63,12 +64,18 @@ class HlctsOracle final : public VisibilityOracle {
                                             std::span<const Vec3> source,
                                             const HlctsState* parent,
                                             OracleCounters& counters) const;
+    /// Blocked flags of `segments` from `cut` (any_hit_packets_from_cut),
+    /// counted as rays, steps and intersections into `counters`.
+    void cast_from_cut(const Lcts& cut, std::span<const Ray> segments,
+                       std::span<const IgnorePrims> ignore,
+                       std::span<std::uint8_t> blocked, OracleCounters& counters) const;
     /// True when every cell of the cut is a leaf holding only `ignored`
     /// primitives (or none): no segment can be blocked.
     bool cut_holds_only(const Lcts& cut, const IgnorePrims& ignored) const;
 
     const KdTree* m_tree;
     LctsFlags m_flags;
+    bool m_simd;
 };
 
 }  // namespace lcts
