@@ -1,5 +1,6 @@
 #include "lcts/shaft/shaft.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "lcts/geometry/primitives.h"
@@ -225,6 +226,49 @@ bool polygons_face_each_other(std::span<const Vec3> p, std::span<const Vec3> q) 
     for (const Vec3& v : q) q_in_front |= up.dot(v.cast<double>() - p0) > tol;
     for (const Vec3& v : p) p_in_front |= uq.dot(v.cast<double>() - q0) > tol;
     return q_in_front && p_in_front;
+}
+
+bool primitive_plane(const Geometry& g, std::uint32_t prim, Plane& plane) {
+    switch (g.type(prim)) {
+        case PrimType::Triangle: {
+            const Triangle& t = g.triangle(prim);
+            const Vec3d n = t.e1.cast<double>().cross(t.e2.cast<double>());
+            if (n.squaredNorm() == 0.0) return false;
+            plane.n = n.normalized();
+            plane.d = plane.n.dot(t.v0.cast<double>());
+            return true;
+        }
+        case PrimType::Polygon:
+        case PrimType::Patch: {
+            const Polygon& p = g.polygon(prim);
+            plane.n = p.normal.cast<double>();
+            plane.d = p.d;
+            return true;
+        }
+        default:
+            return false;
+    }
+}
+
+bool hull_misses_plane(const Geometry& g, std::uint32_t prim, std::span<const Vec3> hull,
+                       double margin) {
+    Plane plane;
+    if (hull.empty() || !primitive_plane(g, prim, plane)) return false;
+    bool above = true, below = true;
+    for (const Vec3& p : hull) {
+        const double s = plane.distance(p.cast<double>());
+        above = above && s > margin;
+        below = below && s < -margin;
+    }
+    return above || below;
+}
+
+double shaft_margin(const Aabb& bounds) {
+    const double magnitude = bounds.empty() ? 1.0
+                                            : std::max(bounds.lo.cwiseAbs().maxCoeff(),
+                                                       bounds.hi.cwiseAbs().maxCoeff()) +
+                                                  bounds.extent().norm();
+    return 1e-5 * magnitude;
 }
 
 }  // namespace lcts

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "lcts/geometry/primitives.h"
 #include "lcts/geometry/vec.h"
 
 namespace lcts {
@@ -18,6 +19,22 @@ struct Plane {
     double d;
     double distance(const Vec3d& p) const { return n.dot(p) - d; }
 };
+
+/// The plane of planar primitive `prim` as its intersection routine uses it,
+/// in double (unit normal); false for other primitives and degenerate
+/// triangles.
+bool primitive_plane(const Geometry& g, std::uint32_t prim, Plane& plane);
+
+/// The margin of a scene's shaft tests, from its bounds: 1e-5 of its
+/// magnitude, far above the float rounding of coordinates (~1e-7 relative)
+/// and far below any feature a scene resolves.
+double shaft_margin(const Aabb& bounds);
+
+/// True when `prim` is planar and every point of `hull` lies on one side of
+/// its plane, farther than `margin`: no segment between points of the hull's
+/// convex hull meets it.
+bool hull_misses_plane(const Geometry& g, std::uint32_t prim, std::span<const Vec3> hull,
+                       double margin);
 
 /// Where a box lies relative to a shaft.
 enum class ShaftSide { Outside, Overlap, Inside };

@@ -4,6 +4,7 @@
 #include <array>
 
 #include "lcts/lcts/cut_packets.h"
+#include "lcts/shaft/shaft.h"
 #include "lcts/traverse/traverse.h"
 
 namespace lcts {
@@ -13,7 +14,7 @@ std::size_t HlctsState::bytes() const {
 }
 
 HlctsOracle::HlctsOracle(const KdTree& tree, const LctsFlags& flags, bool simd)
-    : m_tree(&tree), m_flags(flags), m_simd(simd) {
+    : m_tree(&tree), m_flags(flags), m_simd(simd), m_margin(shaft_margin(tree.bounds())) {
     m_flags.termination_object = false;
 }
 
@@ -47,12 +48,15 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(std::span<const Vec3> recei
     return state;
 }
 
-bool HlctsOracle::cut_holds_only(const Lcts& cut, const IgnorePrims& ignored) const {
+bool HlctsOracle::cut_holds_nothing_met(const Lcts& cut, const IgnorePrims& ignored,
+                                        std::span<const Vec3> hull) const {
     for (const LctsEntry& e : cut.entries()) {
         if (!e.leaf) return false;
         if (e.empty) continue;
         for (std::uint32_t p : m_tree->leaf_prims(e.node))
-            if (!ignored.contains(p)) return false;
+            if (!ignored.contains(p) &&
+                !hull_misses_plane(m_tree->geometry(), p, hull, m_margin))
+                return false;
     }
     return true;
 }
@@ -67,12 +71,16 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
     counters.state_bytes += state->bytes();
     VisibilityAnswer answer;
     if (q.want_state) answer.state = state;
-    if (q.samples <= 0 || cut_holds_only(state->cut, ignored_primitives(q))) {
+    // The hull of both polygons: their corners.
+    thread_local std::vector<Vec3> hull;
+    hull.assign(q.receiver.vertices.begin(), q.receiver.vertices.end());
+    hull.insert(hull.end(), q.source.vertices.begin(), q.source.vertices.end());
+    const IgnorePrims ignore = ignored_primitives(q);
+    if (q.samples <= 0 || cut_holds_nothing_met(state->cut, ignore, hull)) {
         ++counters.links_without_rays;
         return answer;
     }
     const LinkSamples s = link_samples(q);
-    const IgnorePrims ignore = ignored_primitives(q);
     cast_from_cut(state->cut, s.segments, std::span(&ignore, 1), s.blocked, counters);
     answer.visibility = weighted_visibility(s.weight, s.blocked);
     return answer;
@@ -85,13 +93,15 @@ void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> bl
         build(r.view(), s.view(), nullptr, counters);
     counters.state_entries += state->cut.size();
     counters.state_bytes += state->bytes();
-    if (cut_holds_only(state->cut, ignored_by_all(q))) {
-        ++counters.links;
+    thread_local std::vector<Vec3> hull;
+    hull.assign(r.view().begin(), r.view().end());
+    hull.insert(hull.end(), s.view().begin(), s.view().end());
+    ++counters.links;
+    if (cut_holds_nothing_met(state->cut, ignored_by_all(q), hull)) {
         ++counters.links_without_rays;
         std::fill_n(blocked.begin(), q.segments.size(), std::uint8_t{0});
         return;
     }
-    ++counters.links;
     cast_from_cut(state->cut, q.segments, q.ignore, blocked, counters);
 }
 

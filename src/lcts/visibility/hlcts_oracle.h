@@ -69,13 +69,16 @@ class HlctsOracle final : public VisibilityOracle {
     void cast_from_cut(const Lcts& cut, std::span<const Ray> segments,
                        std::span<const IgnorePrims> ignore,
                        std::span<std::uint8_t> blocked, OracleCounters& counters) const;
-    /// True when every cell of the cut is a leaf holding only `ignored`
-    /// primitives (or none): no segment can be blocked.
-    bool cut_holds_only(const Lcts& cut, const IgnorePrims& ignored) const;
+    /// True when every cell of the cut is a leaf whose primitives are
+    /// `ignored` or have `hull` on one side of their plane (hull_misses_plane):
+    /// no segment inside the hull can be blocked.
+    bool cut_holds_nothing_met(const Lcts& cut, const IgnorePrims& ignored,
+                               std::span<const Vec3> hull) const;
 
     const KdTree* m_tree;
     LctsFlags m_flags;
     bool m_simd;
+    double m_margin;  // of hull_misses_plane (shaft_margin)
 };
 
 }  // namespace lcts

@@ -12,29 +12,6 @@
 namespace lcts {
 namespace {
 
-// The plane a planar primitive's intersection routine uses, in double.
-bool primitive_plane(const Geometry& g, std::uint32_t prim, Plane& plane) {
-    switch (g.type(prim)) {
-        case PrimType::Triangle: {
-            const Triangle& t = g.triangle(prim);
-            const Vec3d n = t.e1.cast<double>().cross(t.e2.cast<double>());
-            if (n.squaredNorm() == 0.0) return false;
-            plane.n = n.normalized();
-            plane.d = plane.n.dot(t.v0.cast<double>());
-            return true;
-        }
-        case PrimType::Polygon:
-        case PrimType::Patch: {
-            const Polygon& p = g.polygon(prim);
-            plane.n = p.normal.cast<double>();
-            plane.d = p.d;
-            return true;
-        }
-        default:
-            return false;
-    }
-}
-
 // Signed distances of a polygon's vertices to `plane`: their range.
 void distance_range(std::span<const Vec3> verts, const Plane& plane, double& lo,
                     double& hi) {
@@ -91,16 +68,7 @@ constexpr std::uint64_t kWalkStepsPerSegment = 16;
 }  // namespace
 
 ShaftOracle::ShaftOracle(const KdTree& tree, ShaftKind kind)
-    : m_tree(&tree), m_kind(kind) {
-    // Rounding margin: far above float rounding of coordinates (~1e-7 relative),
-    // far below any feature a scene resolves.
-    const Aabb& b = tree.bounds();
-    const double magnitude =
-        b.empty() ? 1.0
-                  : std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff()) +
-                        b.extent().norm();
-    m_margin = 1e-5 * magnitude;
-}
+    : m_tree(&tree), m_kind(kind), m_margin(shaft_margin(tree.bounds())) {}
 
 ShaftCandidates ShaftOracle::candidates(const LinkPolygon& receiver,
                                         const LinkPolygon& source,
