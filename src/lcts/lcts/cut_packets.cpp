@@ -50,7 +50,7 @@ struct PacketAxes {
 struct Intervals {
     alignas(32) float t0[kWidth], t1[kWidth];
 
-    std::uint32_t lanes() const {
+    std::uint32_t lanes_scalar() const {
         std::uint32_t m = 0;
         for (int i = 0; i < kWidth; ++i) m |= (t0[i] <= t1[i] ? 1u : 0u) << i;
         return m;
@@ -118,8 +118,8 @@ void split_scalar(const PacketAxes& a, int k, float s, float delta, const Interv
 #define LCTS_CUT_PACKETS_AVX2 1
 #define LCTS_AVX2 __attribute__((target("avx2")))
 
-// clip_to_box_scalar and split_scalar in eight AVX lanes: the same
-// operations, each ternary a blend.
+// Intervals::lanes_scalar, clip_to_box_scalar and split_scalar in eight AVX
+// lanes: the same operations, each ternary a blend.
 LCTS_AVX2 Intervals clip_to_box_avx2(const SegmentPacket& p, const PacketAxes& a,
                                      const Aabb& box, float delta) {
     const __m256 inf = _mm256_set1_ps(kInfinity), minus_inf = _mm256_set1_ps(-kInfinity);
@@ -144,6 +144,11 @@ LCTS_AVX2 Intervals clip_to_box_avx2(const SegmentPacket& p, const PacketAxes& a
     _mm256_store_ps(r.t0, t0);
     _mm256_store_ps(r.t1, t1);
     return r;
+}
+
+LCTS_AVX2 std::uint32_t lanes_avx2(const Intervals& in) {
+    return static_cast<std::uint32_t>(_mm256_movemask_ps(
+        _mm256_cmp_ps(_mm256_load_ps(in.t0), _mm256_load_ps(in.t1), _CMP_LE_OQ)));
 }
 
 LCTS_AVX2 void split_avx2(const PacketAxes& a, int k, float s, float delta,
@@ -171,6 +176,14 @@ LCTS_AVX2 void split_avx2(const PacketAxes& a, int k, float s, float delta,
     _mm256_store_ps(right.t1, _mm256_blendv_ps(near1, t1, pos));
 }
 #endif
+
+// The lanes whose segment meets the cell.
+std::uint32_t lanes(const Intervals& in, bool simd) {
+#ifdef LCTS_CUT_PACKETS_AVX2
+    if (simd) return lanes_avx2(in);
+#endif
+    return in.lanes_scalar();
+}
 
 Intervals clip_to_box(const SegmentPacket& p, const PacketAxes& a, const Aabb& box,
                       float delta, bool simd) {
@@ -250,12 +263,12 @@ void any_hit_packets_from_cut(const KdTree& tree, const Lcts& cut,
             while (!w.stack.empty() && open != 0) {
                 const std::size_t top = w.stack.size() - 1;
                 const std::uint32_t node = w.stack[top].node;
-                const std::uint32_t lanes = w.stack[top].in.lanes() & open;
-                if (lanes == 0) {
+                const std::uint32_t active = lanes(w.stack[top].in, simd) & open;
+                if (active == 0) {
                     w.stack.pop_back();
                     continue;
                 }
-                counters.steps += static_cast<std::uint64_t>(std::popcount(lanes));
+                counters.steps += static_cast<std::uint64_t>(std::popcount(active));
                 const KdNode& nd = tree.node(node);
                 if (!nd.is_leaf()) {
                     // The right child takes this node's place, the left goes on

@@ -190,6 +190,7 @@ class LctsBuilder {
             all_in = all_in && ri.in_box;
             m_eps_min = std::min(m_eps_min, ri.eps);
             m_eps_max = std::max(m_eps_max, ri.eps);
+            if (!m_frustum) continue;
             if (!(ri.ray.org.array() == m_info[0].ray.org.array()).all())
                 m_frustum = false;
             if (std::fabs(ri.ray.dir.norm() - 1.0f) > 1e-5f) m_frustum = false;
@@ -517,8 +518,6 @@ class LctsBuilder {
         const KdNode& nd = m_tree.node(node);
         const int k = nd.axis();
         const float s = nd.split();
-        if (robust_side(plane_range(entry, true, k), s) == 2) return std::nullopt;
-        if (robust_side(plane_range(exit, false, k), s) == 2) return std::nullopt;
         std::optional<TraversalDecision> d;
         for (int j = 0; j < m_n; ++j) {
             const detail::Frame& f = m_frames[at + j];
@@ -532,6 +531,8 @@ class LctsBuilder {
             if (d && dj != *d) return std::nullopt;
             d = dj;
         }
+        if (robust_side(plane_range(entry, true, k), s) == 2) return std::nullopt;
+        if (robust_side(plane_range(exit, false, k), s) == 2) return std::nullopt;
         if (*d == TraversalDecision::Left || *d == TraversalDecision::Right) {
             detail::Frame unused;
             for (int j = 0; j < m_n; ++j)
