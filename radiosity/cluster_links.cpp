@@ -7,6 +7,7 @@
 #include "lcts/util/timer.h"
 #include "radiosity/clusters.h"
 #include "radiosity/elements.h"
+#include "radiosity/parallel_each.h"
 
 namespace radiosity {
 
@@ -18,6 +19,15 @@ ClusterLinkEvaluator::ClusterLinkEvaluator(const Solution& sol,
                                            const lcts::VisibilityOracle& oracle,
                                            double plane_tol)
     : m_sol(sol), m_params(params), m_oracle(oracle), m_plane_tol(plane_tol) {
+    // kPatchPoints points per patch, shifted by its key.
+    m_patch_points.resize(sol.patches.size() * kPatchPoints);
+    parallel_each(sol.patches.size(), [&](std::size_t p) {
+        std::uint64_t state = sol.elements[p].key;
+        const double u = lcts::uniform_float(state), v = lcts::uniform_float(state);
+        lcts::polygon_sample_points(
+            sol.elements[p].corners(), kPatchPoints, u, v,
+            std::span(m_patch_points).subspan(p * kPatchPoints, kPatchPoints));
+    });
     m_cumulative_area.reserve(sol.cluster_patches.size() + 1);
     double sum = 0.0;
     m_cumulative_area.push_back(sum);
@@ -60,6 +70,11 @@ float ClusterLinkEvaluator::transport_bound(NodeId receiver, NodeId source) cons
         std::min(1.0, node_area(m_sol, source) / (std::numbers::pi * d2)));
 }
 
+const Vec3& ClusterLinkEvaluator::patch_point(std::uint32_t patch,
+                                              std::uint32_t pick) const {
+    return m_patch_points[patch * kPatchPoints + pick % kPatchPoints];
+}
+
 std::uint32_t ClusterLinkEvaluator::pick_patch(NodeId n, float u) const {
     if (!is_cluster(n)) return n;
     const Cluster& c = m_sol.clusters[node_index(n)];
@@ -95,10 +110,11 @@ Link ClusterLinkEvaluator::evaluate(NodeId receiver, NodeId source) {
         const std::uint32_t ps = pick_patch(source, lcts::uniform_float(state));
         const InputPatch& r = m_sol.patches[pr];
         const InputPatch& s = m_sol.patches[ps];
-        const lcts::LinkPolygon rp{m_sol.elements[pr].corners(), r.prim, r.twin};
-        const lcts::LinkPolygon sp{m_sol.elements[ps].corners(), s.prim, s.twin};
-        lcts::Ray segment;
-        lcts::link_segments(rp, sp, 1, lcts::splitmix64(state), {&segment, 1});
+        // One of each patch's points
+        const std::uint64_t pick = lcts::splitmix64(state);
+        const Vec3& a = patch_point(pr, static_cast<std::uint32_t>(pick));
+        const Vec3& b = patch_point(ps, static_cast<std::uint32_t>(pick >> 32));
+        const lcts::Ray segment{a, b - a, 0.0f, 1.0f};
         const Vec3d d = segment.dir.cast<double>();  // receiver → source
         const double d2 = d.squaredNorm();
         if (!(d2 > 0.0)) continue;

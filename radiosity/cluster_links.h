@@ -56,12 +56,19 @@ class ClusterLinkEvaluator {
   private:
     // A patch of node `n`, drawn by area from `u` in [0, 1).
     std::uint32_t pick_patch(NodeId n, float u) const;
+    // Point pick % kPatchPoints of patch `patch`.
+    const lcts::Vec3& patch_point(std::uint32_t patch, std::uint32_t pick) const;
+
+    // The points a cluster link's segments start and end at: stratified
+    // points of each patch (polygon_sample_points), made once.
+    static constexpr std::size_t kPatchPoints = 16;
 
     const Solution& m_sol;
     const SolverParams& m_params;
     const lcts::VisibilityOracle& m_oracle;
     double m_plane_tol;
     std::vector<double> m_cumulative_area;  // over sol.cluster_patches, from 0
+    std::vector<lcts::Vec3> m_patch_points;  // kPatchPoints per patch
     OracleTally m_tally;
 };
 

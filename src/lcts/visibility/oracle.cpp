@@ -90,7 +90,7 @@ class FanSampler {
   private:
     std::span<const Vec3> m_vertices;
     // m_area[k]: twice the area of fan triangle k; inline for small polygons.
-    std::array<double, 16> m_small{};
+    std::array<double, 16> m_small;
     std::vector<double> m_large;
     double* m_area = nullptr;
     double m_total = 0.0;
@@ -102,28 +102,36 @@ Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v) {
     return FanSampler(vertices).point(u, v);
 }
 
+void polygon_sample_points(std::span<const Vec3> vertices, int n, double shift_u,
+                           double shift_v, std::span<Vec3> out) {
+    constexpr double kPhi = 0.6180339887498949;  // golden ratio − 1
+    auto frac = [](double x) { return static_cast<float>(x - std::floor(x)); };
+    const FanSampler sampler(vertices);
+    for (int i = 0; i < n; ++i) {
+        const double di = static_cast<double>(i);
+        out[static_cast<std::size_t>(i)] =
+            sampler.point(std::min(frac((di + 0.5) / n + shift_u), 0.99999994f),
+                          std::min(frac(di * kPhi + shift_v), 0.99999994f));
+    }
+}
+
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
                    std::uint64_t seed, std::span<Ray> out) {
     if (n <= 0) return;
-    constexpr double kPhi = 0.6180339887498949;  // golden ratio − 1
     std::uint64_t state = seed;
     const double shift[4] = {uniform_float(state), uniform_float(state),
                              uniform_float(state), uniform_float(state)};
-    // Multiplier p coprime to n, near 0.38·n, decorrelates the pairing.
+    thread_local std::vector<Vec3> r, s;
     const auto un = static_cast<std::uint64_t>(n);
+    r.resize(un);
+    s.resize(un);
+    polygon_sample_points(receiver.vertices, n, shift[0], shift[1], r);
+    polygon_sample_points(source.vertices, n, shift[2], shift[3], s);
+    // Multiplier p coprime to n, near 0.38·n, decorrelates the pairing.
     std::uint64_t p = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.382 * n));
     while (std::gcd(p, un) != 1) ++p;
-    auto frac = [](double x) { return static_cast<float>(x - std::floor(x)); };
-    const FanSampler r(receiver.vertices), s(source.vertices);
-    for (std::uint64_t i = 0; i < un; ++i) {
-        const std::uint64_t j = (i * p) % un;
-        const double di = static_cast<double>(i), dj = static_cast<double>(j);
-        const Vec3 a = r.point(std::min(frac((di + 0.5) / n + shift[0]), 0.99999994f),
-                               std::min(frac(di * kPhi + shift[1]), 0.99999994f));
-        const Vec3 b = s.point(std::min(frac((dj + 0.5) / n + shift[2]), 0.99999994f),
-                               std::min(frac(dj * kPhi + shift[3]), 0.99999994f));
-        out[i] = Ray{a, b - a, 0.0f, 1.0f};
-    }
+    for (std::uint64_t i = 0; i < un; ++i)
+        out[i] = Ray{r[i], s[(i * p) % un] - r[i], 0.0f, 1.0f};
 }
 
 void segment_weights(const LinkPolygon& receiver, const LinkPolygon& source,

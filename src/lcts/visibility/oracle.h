@@ -211,14 +211,19 @@ std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method
 /// samples alike.
 Vec3 sample_convex_polygon(std::span<const Vec3> vertices, float u, float v);
 
+/// The `n` stratified points of convex polygon `vertices`, written to `out`
+/// (size >= n): the rank-1 lattice x = (i+½)/n, y = i·φ mod 1 with the
+/// Cranley–Patterson shift (shift_u, shift_v), mapped as sample_convex_polygon
+/// maps, the fan areas computed once per call.
+void polygon_sample_points(std::span<const Vec3> vertices, int n, double shift_u,
+                           double shift_v, std::span<Vec3> out);
+
 /// The `n` sample segments of a link, written to `out` (size >= n): segment i
 /// runs from a receiver point (org, t = 0) to a source point (t = 1) with
-/// tmin = 0, tmax = 1. Both point sets are rank-1 lattices (x = (i+½)/n,
-/// y = i·φ mod 1) with Cranley–Patterson shifts drawn from `seed`; source
-/// points are paired through the permutation i ↦ i·p mod n (p coprime to n) so
-/// receiver and source strata are not correlated. Each polygon's fan areas are
-/// computed once per call, not per point. Same inputs → same segments, for
-/// every backend.
+/// tmin = 0, tmax = 1. Both point sets are polygon_sample_points with shifts
+/// drawn from `seed`; source points are paired through the permutation
+/// i ↦ i·p mod n (p coprime to n) so receiver and source strata are not
+/// correlated. Same inputs → same segments, for every backend.
 void link_segments(const LinkPolygon& receiver, const LinkPolygon& source, int n,
                    std::uint64_t seed, std::span<Ray> out);
 
