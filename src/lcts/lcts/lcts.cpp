@@ -41,6 +41,19 @@ struct Range {
     float err = 0.0f;  // absolute floating-point allowance
 };
 
+// A thread's buffers for the builder (one build at a time per thread): the
+// boundary rays' information and the lockstep frames, reused from build to
+// build so that a build allocates nothing once warm but its result.
+struct BuilderBuffers {
+    std::vector<RayInfo> info;
+    std::vector<detail::Frame> frames;
+};
+
+BuilderBuffers& builder_buffers() {
+    thread_local BuilderBuffers b;
+    return b;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -158,7 +171,7 @@ class LctsBuilder {
     int m_n;
     std::vector<const TraversalTree*> m_hist;
     std::vector<int> m_slot;
-    std::vector<RayInfo> m_info;
+    std::vector<RayInfo>& m_info = builder_buffers().info;
     Lcts m_out;
     bool m_frustum = false;  // common origin, unit directions
     float m_cos = 0.0f;      // lower bound of |Σ λ_i d_i| over the frustum
@@ -168,7 +181,7 @@ class LctsBuilder {
     // Lockstep construction: the counters it adds its steps to, and the frames
     // of the boundary segments, m_n per node on the current path.
     TraversalCounters* m_lockstep = nullptr;
-    std::vector<detail::Frame> m_frames;
+    std::vector<detail::Frame>& m_frames = builder_buffers().frames;
 
     std::uint32_t root_entry_plane() const {
         const int f = m_info[0].entry_face;
