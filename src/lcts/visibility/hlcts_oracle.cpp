@@ -25,6 +25,15 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(const LinkPolygon& receiver
     return build(receiver.vertices, source.vertices, parent, counters);
 }
 
+std::shared_ptr<const HlctsState> HlctsOracle::root_state() {
+    static const std::shared_ptr<const HlctsState> root = [] {
+        auto state = std::make_shared<HlctsState>();
+        state->cut = Lcts::root_cut();
+        return state;
+    }();
+    return root;
+}
+
 std::shared_ptr<const HlctsState> HlctsOracle::build(std::span<const Vec3> receiver,
                                                      std::span<const Vec3> source,
                                                      const HlctsState* parent,
@@ -89,8 +98,13 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
 void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
                                 OracleCounters& counters) const {
     const Aabb::Corners r = q.receiver_box.corners(), s = q.source_box.corners();
+    // A cut costs its boundary segments' walk and a cluster link has no
+    // children to pass it on to: where the corner pairs are as many as the
+    // segments or more, the segments walk from the root instead.
     const std::shared_ptr<const HlctsState> state =
-        build(r.view(), s.view(), nullptr, counters);
+        r.count * s.count >= q.segments.size()
+            ? root_state()
+            : build(r.view(), s.view(), nullptr, counters);
     counters.state_entries += state->cut.size();
     counters.state_bytes += state->bytes();
     thread_local std::vector<Vec3> hull;

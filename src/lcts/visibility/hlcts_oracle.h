@@ -43,9 +43,10 @@ class HlctsOracle final : public VisibilityOracle {
     VisibilityAnswer query(const VisibilityQuery& query,
                            OracleCounters& counters) const override;
     /// The cut of the shaft spanned by the segments between the two boxes'
-    /// corners; a cut whose cells hold nothing but primitives every segment
-    /// ignores means no segment is blocked, otherwise the segments walk the
-    /// cut together (any_hit_packets_from_cut).
+    /// corners, built when the corner pairs are fewer than the segments (the
+    /// root cut otherwise); a cut whose cells hold nothing the segments can
+    /// meet means no segment is blocked, otherwise the segments walk the cut
+    /// together (any_hit_packets_from_cut).
     void query_volumes(const VolumeQuery& query, std::span<std::uint8_t> blocked,
                        OracleCounters& counters) const override;
     /// The cut's entries as cells, in cut order.
@@ -58,6 +59,8 @@ class HlctsOracle final : public VisibilityOracle {
                                             OracleCounters& counters) const;
 
   private:
+    /// A state holding the root cut, shared.
+    static std::shared_ptr<const HlctsState> root_state();
     /// The HLCTS of the shaft between two corner sets (convex polygons' vertices
     /// or boxes' corners): every corner of one to every corner of the other.
     std::shared_ptr<const HlctsState> build(std::span<const Vec3> receiver,
