@@ -1,7 +1,7 @@
 // Link-visibility benchmark: the solver's whole set of link queries answered by
 // each oracle (kd, rope, embree, shaft, hlcts) on the same scenes with the same
 // links and samples, at 16, 64 and 256 samples per link on one thread and at 64
-// on two.
+// on two (the 2 000-box room at 64 on one thread only).
 //
 //   build/bin/bench_visibility [--radiosity build/bin/radiosity] [--out docs/results]
 //                              [--work out/bench-visibility] [--quick]
@@ -43,6 +43,7 @@ struct SceneSpec {
     std::string generate;  // arguments of `radiosity scene`, empty for a file
     std::string file;      // the scene file (generated into the work folder)
     double eps;
+    bool only_64 = false;  // a large scene: 64 samples on one thread only
 };
 
 struct Run {
@@ -106,10 +107,15 @@ int main(int argc, char** argv) {
         {"room-large", "room --boxes 60 --seed 3", "", 4e-4},
         {"lit-tetra", "spd tetra --size 5", "", 1e-3},
         {"lit-mount", "spd mount --size 4", "", 1e-4},
+        {"room-2000", "room --boxes 2000 --seed 4", "", 4e-4, true},
     };
     if (quick) scenes.resize(2);
     const std::vector<std::string> oracles = {"kd", "rope", "embree", "shaft", "hlcts"};
-    const std::vector<std::pair<int, int>> configs = {{16, 1}, {64, 1}, {256, 1}, {64, 2}};
+    // (samples, threads) per scene
+    auto configs_of = [](const SceneSpec& s) {
+        return s.only_64 ? std::vector<std::pair<int, int>>{{64, 1}}
+                         : std::vector<std::pair<int, int>>{{16, 1}, {64, 1}, {256, 1}, {64, 2}};
+    };
 
     for (SceneSpec& s : scenes) {
         if (s.generate.empty()) continue;
@@ -124,6 +130,7 @@ int main(int argc, char** argv) {
         results;
     std::map<std::string, std::map<int, double>> fixed;  // [scene][samples], µs/link
     for (const SceneSpec& s : scenes) {
+        const auto configs = configs_of(s);
         for (const auto& cfg : configs)
             if (cfg.second == 1) {
                 std::cerr << s.name << " fixed cost, " << cfg.first << " samples\n";
@@ -187,7 +194,9 @@ int main(int argc, char** argv) {
           "fixed cost of the links that cast rays. *Ratios* are link queries per "
           "second against Embree's 16-wide coherent occlusion and against kd in "
           "the same configuration. *Zero-ray* links are decided without casting. "
-          "*Steps/ray* and *tests/ray* count the sample segments only; building "
+          "*Steps/ray* and *tests/ray* count the sample segments only (hlcts walks "
+          "them in packets of eight: a segment's steps are the nodes it enters, "
+          "its tests the primitives tested in its lane); building "
           "the HLCTS (boundary segments) or the shaft candidate lists is in "
           "*construction steps/link*. Peak memory is the whole process.\n\n";
     for (const SceneSpec& s : scenes) {
@@ -198,7 +207,7 @@ int main(int argc, char** argv) {
               "steps/link | state KB/link | peak MB | .vtp |\n"
            << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---"
               "|---|\n";
-        for (const auto& cfg : configs) {
+        for (const auto& cfg : configs_of(s)) {
             const Run& emb = results[s.name][cfg]["embree"];
             const Run& kd = results[s.name][cfg]["kd"];
             const double f = fixed[s.name][cfg.first];
@@ -240,6 +249,7 @@ int main(int argc, char** argv) {
        << "|---|---|---|---|---|---|---|\n";
     for (const SceneSpec& s : scenes) {
         for (int samples : {64, 256}) {
+            if (results[s.name].count({samples, 1}) == 0) continue;
             auto& row = results[s.name][{samples, 1}];
             std::string best = "kd";
             for (const char* o : {"rope", "shaft", "hlcts"})
