@@ -9,10 +9,6 @@ namespace lcts {
 KdOracle::KdOracle(const KdTree& tree, KdTraversal traversal)
     : m_tree(&tree), m_traversal(traversal) {}
 
-KdOracle::KdOracle(const Geometry& geometry)
-    : m_owned(std::make_unique<KdTree>(geometry, KdBuildParams::standard())),
-      m_tree(m_owned.get()) {}
-
 bool KdOracle::occluded(const Ray& ray, const IgnorePrims& ignore,
                         TraversalCounters& tc) const {
     return m_traversal == KdTraversal::Ropes ? any_hit_rope(*m_tree, ray, tc, ignore)

@@ -3,8 +3,6 @@
 // Havran's recursive TA_B^rec (the reference the LCTS oracles must reproduce
 // exactly) or rope traversal (Havran–Bittner–Žára), with the same answers.
 
-#include <memory>
-
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/visibility/oracle.h"
 
@@ -18,8 +16,6 @@ class KdOracle final : public VisibilityOracle {
     /// Uses `tree` (not owned; must outlive the oracle).
     explicit KdOracle(const KdTree& tree,
                       KdTraversal traversal = KdTraversal::Hierarchical);
-    /// Builds and owns a kd-tree over `geometry` with the default preset.
-    explicit KdOracle(const Geometry& geometry);
 
     VisibilityMethod method() const override {
         return m_traversal == KdTraversal::Ropes ? VisibilityMethod::Rope
@@ -36,7 +32,6 @@ class KdOracle final : public VisibilityOracle {
     // One segment's any-hit by this oracle's traversal.
     bool occluded(const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) const;
 
-    std::unique_ptr<KdTree> m_owned;
     const KdTree* m_tree;
     KdTraversal m_traversal = KdTraversal::Hierarchical;
 };

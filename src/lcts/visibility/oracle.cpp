@@ -21,26 +21,54 @@ std::optional<VisibilityMethod> parse_method(std::string_view name) {
     return parse_in(kVisibilityMethodNames, name);
 }
 
+namespace {
+
+// A kd-based oracle together with the kd-tree it was made over, which it owns.
+class OracleWithTree final : public VisibilityOracle {
+  public:
+    OracleWithTree(std::unique_ptr<KdTree> tree, VisibilityMethod method)
+        : m_tree(std::move(tree)),
+          m_oracle(make_visibility_oracle(method, m_tree->geometry(), m_tree.get())) {}
+
+    VisibilityMethod method() const override { return m_oracle->method(); }
+    VisibilityAnswer query(const VisibilityQuery& q,
+                           OracleCounters& counters) const override {
+        return m_oracle->query(q, counters);
+    }
+    void query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,
+                       OracleCounters& counters) const override {
+        m_oracle->query_volumes(q, blocked, counters);
+    }
+    std::optional<OracleDetail> describe(const OracleState* state) const override {
+        return m_oracle->describe(state);
+    }
+
+  private:
+    std::unique_ptr<KdTree> m_tree;
+    std::unique_ptr<VisibilityOracle> m_oracle;
+};
+
+}  // namespace
+
 std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method,
                                                          const Geometry& geometry,
                                                          const KdTree* tree) {
+    if (method == VisibilityMethod::Embree)
+        return std::make_unique<EmbreeOracle>(geometry);
+    if (tree == nullptr)
+        return std::make_unique<OracleWithTree>(
+            std::make_unique<KdTree>(geometry, KdBuildParams::standard()), method);
     switch (method) {
         case VisibilityMethod::Kd:
-            if (tree != nullptr) return std::make_unique<KdOracle>(*tree);
-            return std::make_unique<KdOracle>(geometry);
-        case VisibilityMethod::Embree:
-            return std::make_unique<EmbreeOracle>(geometry);
+            return std::make_unique<KdOracle>(*tree);
         case VisibilityMethod::Rope:
-        case VisibilityMethod::Shaft:
+            return std::make_unique<KdOracle>(*tree, KdTraversal::Ropes);
         case VisibilityMethod::Hlcts:
-            if (tree == nullptr)
-                throw std::invalid_argument(
-                    "make_visibility_oracle: this method needs a kd-tree");
-            if (method == VisibilityMethod::Rope)
-                return std::make_unique<KdOracle>(*tree, KdTraversal::Ropes);
-            if (method == VisibilityMethod::Hlcts)
-                return std::make_unique<HlctsOracle>(*tree);
+            return std::make_unique<HlctsOracle>(*tree);
+        case VisibilityMethod::Shaft:
             return std::make_unique<ShaftOracle>(*tree, ShaftKind::Polygon);
+        case VisibilityMethod::Embree:
+            break;
     }
     throw std::invalid_argument("make_visibility_oracle: unknown method");
 }

@@ -195,9 +195,8 @@ class VisibilityOracle {
 };
 
 /// Builds the backend `method` over `geometry`. `tree` is the kd-tree over the
-/// same geometry for kd-based backends; when null the kd backend builds (and
-/// owns) one with the default preset, while rope, shaft and hlcts throw
-/// std::invalid_argument. Both references must outlive the oracle.
+/// same geometry for kd-based backends; when null they build (and own) one
+/// with the default preset. Both references must outlive the oracle.
 std::unique_ptr<VisibilityOracle> make_visibility_oracle(VisibilityMethod method,
                                                          const Geometry& geometry,
                                                          const KdTree* tree = nullptr);
