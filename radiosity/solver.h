@@ -40,7 +40,7 @@ inline constexpr std::size_t kClusteringFromPatches = 1000;
 
 /// Solver settings. Defaults give a good-looking Cornell box in about a second.
 struct SolverParams {
-    lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Kd;
+    lcts::VisibilityMethod visibility = lcts::VisibilityMethod::Hlcts;
     /// BF refinement threshold: a link is refined while
     /// max_rgb(B_source) · F_max · A_receiver > eps · (total emitted power),
     /// F_max the largest unoccluded point form factor over the receiver

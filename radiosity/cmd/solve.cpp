@@ -165,8 +165,9 @@ void add_solve_command(CLI::App& app) {
         "candidates of each link");
     SolverParams& p = opt->params;
     add_enum_option(sub, "--visibility", p.visibility, lcts::kVisibilityMethodNames,
-                    "Visibility oracle; all answer alike. kd (the default) is the "
-                    "fastest at the default --rays 16 in most scenes; shaft from 64 rays on "
+                    "Visibility oracle; all answer alike. hlcts (the default) is the "
+                    "fastest exact one in most scenes at 16 and 64 rays, shaft in the "
+                    "Cornell box and the smallest room from 64 rays on "
                     "(docs/results/visibility.md)");
     sub->add_option("--eps", p.eps, "BF refinement threshold (relative to emitted power)")
         ->check(finite_number(false))
