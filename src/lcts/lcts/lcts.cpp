@@ -132,13 +132,8 @@ class LctsBuilder {
         if (!m_parent) {
             for (int j = 0; j < m_n; ++j)
                 ptr[j] = m_hist[j]->roots.empty() ? kNoRecord : m_hist[j]->roots[0];
-            const std::uint32_t entry = m_root_ok
-                                            ? root_entry_plane()
-                                            : static_cast<std::uint32_t>(kExitSegmentEnd);
-            const std::uint32_t exit = m_root_ok
-                                           ? m_info[0].root.exit_plane
-                                           : static_cast<std::uint32_t>(kExitSegmentEnd);
-            dfs(KdTree::root(), entry, exit, ptr.data(), m_root_ok);
+            dfs(KdTree::root(), root_entry_plane(), root_exit_plane(), ptr.data(),
+                m_root_ok);
         } else {
             const std::size_t copy =
                 m_flags.initial_leaf_sequence ? m_parent->initial_leaves() : 0;
@@ -183,9 +178,15 @@ class LctsBuilder {
     TraversalCounters* m_lockstep = nullptr;
     std::vector<detail::Frame>& m_frames = builder_buffers().frames;
 
+    // The planes of the root entry: the rays' common root face or segment end
+    // where the root conditions hold, else the segment's ends.
     std::uint32_t root_entry_plane() const {
         const int f = m_info[0].entry_face;
-        return f < 0 ? kExitSegmentEnd : kExitRootFace + static_cast<std::uint32_t>(f);
+        if (!m_root_ok || f < 0) return kExitSegmentEnd;
+        return kExitRootFace + static_cast<std::uint32_t>(f);
+    }
+    std::uint32_t root_exit_plane() const {
+        return m_root_ok ? m_info[0].root.exit_plane : kExitSegmentEnd;
     }
 
     const TraversalTreeNode* rec(int j, std::uint32_t p) const {
@@ -455,13 +456,7 @@ class LctsBuilder {
         m_frames.resize(static_cast<std::size_t>(m_n));
         if (!m_parent) {
             for (int j = 0; j < m_n; ++j) m_frames[j] = m_info[j].root;
-            const std::uint32_t entry = m_root_ok
-                                            ? root_entry_plane()
-                                            : static_cast<std::uint32_t>(kExitSegmentEnd);
-            const std::uint32_t exit = m_root_ok
-                                           ? m_info[0].root.exit_plane
-                                           : static_cast<std::uint32_t>(kExitSegmentEnd);
-            walk(KdTree::root(), entry, exit, 0, m_root_ok);
+            walk(KdTree::root(), root_entry_plane(), root_exit_plane(), 0, m_root_ok);
         } else {
             const std::size_t copy =
                 m_flags.initial_leaf_sequence ? m_parent->initial_leaves() : 0;
