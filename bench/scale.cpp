@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
 
     std::vector<Run> runs;
     fs::path largest_picture;
+    std::string oracle;  // the default oracle, as the runs' stats name it
     for (const int n : boxes) {
         const fs::path scene = work / ("room" + std::to_string(n) + ".obj");
         if (lcts::bench::run(radiosity.string() + " scene room --boxes " +
@@ -189,6 +190,7 @@ int main(int argc, char** argv) {
                 r.cluster_links = j["cluster_links"];
                 r.rays = j["visibility_rays"];
                 r.leaves = j["elements"];
+                oracle = j["visibility"]["method"];
                 r.escaped = static_cast<double>(j["energy"]["escaped"]) /
                             static_cast<double>(j["energy"]["emitted"]);
                 runs.push_back(r);
@@ -198,13 +200,18 @@ int main(int argc, char** argv) {
     }
 
     std::ostringstream md;
-    md << "# Scale: rooms from 10³ to " << (million ? "10⁶" : quick ? "3·10³" : "10⁵")
+    md << "# Scale: rooms from 10³ to "
+       << (million ? "10⁶"
+           : quick ? "3·10³"
+                   : "10⁵")
        << " input polygons\n\n"
        << "Written by `bench_scale` (`build/bin/bench_scale" << (quick ? " --quick" : "")
        << (million ? " --million" : "")
        << "` from the project root). CPU: " << lcts::bench::cpu_model() << ".\n\n"
        << "Each row is one `radiosity solve` of `radiosity scene room --boxes N --seed "
-          "1` at the defaults (eps 1e-4, 16 rays, kd oracle) but `--clustering` and "
+          "1` at the defaults (eps 1e-4, 16 rays, "
+       << oracle
+       << " oracle) but `--clustering` and "
           "`--threads`, writing the `.vtp`, the stats and the picture. *Wall* is the "
           "stats' `seconds.total`; *other* is what is neither refinement nor "
           "iterations (loading, patches, kd-tree, cluster hierarchy, checks, leaf "
