@@ -250,16 +250,17 @@ bool primitive_plane(const Geometry& g, std::uint32_t prim, Plane& plane) {
     }
 }
 
-bool hull_misses_plane(const Geometry& g, std::uint32_t prim, std::span<const Vec3> hull,
-                       double margin) {
+bool hull_misses_plane(const Geometry& g, std::uint32_t prim, std::span<const Vec3> a,
+                       std::span<const Vec3> b, double margin) {
     Plane plane;
-    if (hull.empty() || !primitive_plane(g, prim, plane)) return false;
+    if ((a.empty() && b.empty()) || !primitive_plane(g, prim, plane)) return false;
     bool above = true, below = true;
-    for (const Vec3& p : hull) {
-        const double s = plane.distance(p.cast<double>());
-        above = above && s > margin;
-        below = below && s < -margin;
-    }
+    for (const std::span<const Vec3> end : {a, b})
+        for (const Vec3& p : end) {
+            const double s = plane.distance(p.cast<double>());
+            above = above && s > margin;
+            below = below && s < -margin;
+        }
     return above || below;
 }
 

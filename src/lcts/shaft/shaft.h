@@ -30,11 +30,11 @@ bool primitive_plane(const Geometry& g, std::uint32_t prim, Plane& plane);
 /// and far below any feature a scene resolves.
 double shaft_margin(const Aabb& bounds);
 
-/// True when `prim` is planar and every point of `hull` lies on one side of
-/// its plane, farther than `margin`: no segment between points of the hull's
-/// convex hull meets it.
-bool hull_misses_plane(const Geometry& g, std::uint32_t prim, std::span<const Vec3> hull,
-                       double margin);
+/// True when `prim` is planar and every corner of both ends `a` and `b` lies on
+/// one side of its plane, farther than `margin`: no segment inside the convex
+/// hull of the two ends meets it.
+bool hull_misses_plane(const Geometry& g, std::uint32_t prim, std::span<const Vec3> a,
+                       std::span<const Vec3> b, double margin);
 
 /// Where a box lies relative to a shaft.
 enum class ShaftSide { Outside, Overlap, Inside };

@@ -14,9 +14,10 @@ std::size_t HlctsState::bytes() const {
 }
 
 HlctsOracle::HlctsOracle(const KdTree& tree, const LctsFlags& flags, bool simd)
-    : m_tree(&tree), m_flags(flags), m_simd(simd), m_margin(shaft_margin(tree.bounds())) {
-    m_flags.termination_object = false;
-}
+    : m_tree(&tree),
+      m_flags(flags),
+      m_simd(simd),
+      m_margin(shaft_margin(tree.bounds())) {}
 
 std::shared_ptr<const HlctsState> HlctsOracle::build(const LinkPolygon& receiver,
                                                      const LinkPolygon& source,
@@ -38,12 +39,9 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(std::span<const Vec3> recei
                                                      std::span<const Vec3> source,
                                                      const HlctsState* parent,
                                                      OracleCounters& counters) const {
-    auto state = std::make_shared<HlctsState>();
     const std::size_t n = receiver.size() * source.size();
-    if (n == 0 || n > kMaxBoundaryRays) {
-        state->cut = Lcts::root_cut();  // plain TA_B^rec for such links
-        return state;
-    }
+    if (n == 0 || n > kMaxBoundaryRays) return root_state();
+    auto state = std::make_shared<HlctsState>();
     std::array<Ray, kMaxBoundaryRays> rays;
     std::size_t i = 0;
     for (const Vec3& r : receiver)
@@ -58,13 +56,14 @@ std::shared_ptr<const HlctsState> HlctsOracle::build(std::span<const Vec3> recei
 }
 
 bool HlctsOracle::cut_holds_nothing_met(const Lcts& cut, const IgnorePrims& ignored,
-                                        std::span<const Vec3> hull) const {
+                                        std::span<const Vec3> a,
+                                        std::span<const Vec3> b) const {
     for (const LctsEntry& e : cut.entries()) {
         if (!e.leaf) return false;
         if (e.empty) continue;
         for (std::uint32_t p : m_tree->leaf_prims(e.node))
             if (!ignored.contains(p) &&
-                !hull_misses_plane(m_tree->geometry(), p, hull, m_margin))
+                !hull_misses_plane(m_tree->geometry(), p, a, b, m_margin))
                 return false;
     }
     return true;
@@ -80,12 +79,9 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
     counters.state_bytes += state->bytes();
     VisibilityAnswer answer;
     if (q.want_state) answer.state = state;
-    // The hull of both polygons: their corners.
-    thread_local std::vector<Vec3> hull;
-    hull.assign(q.receiver.vertices.begin(), q.receiver.vertices.end());
-    hull.insert(hull.end(), q.source.vertices.begin(), q.source.vertices.end());
     const IgnorePrims ignore = ignored_primitives(q);
-    if (q.samples <= 0 || cut_holds_nothing_met(state->cut, ignore, hull)) {
+    if (q.samples <= 0 || cut_holds_nothing_met(state->cut, ignore, q.receiver.vertices,
+                                                q.source.vertices)) {
         ++counters.links_without_rays;
         return answer;
     }
@@ -107,11 +103,8 @@ void HlctsOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> bl
             : build(r.view(), s.view(), nullptr, counters);
     counters.state_entries += state->cut.size();
     counters.state_bytes += state->bytes();
-    thread_local std::vector<Vec3> hull;
-    hull.assign(r.view().begin(), r.view().end());
-    hull.insert(hull.end(), s.view().begin(), s.view().end());
     ++counters.links;
-    if (cut_holds_nothing_met(state->cut, ignored_by_all(q), hull)) {
+    if (cut_holds_nothing_met(state->cut, ignored_by_all(q), r.view(), s.view())) {
         ++counters.links_without_rays;
         std::fill_n(blocked.begin(), q.segments.size(), std::uint8_t{0});
         return;

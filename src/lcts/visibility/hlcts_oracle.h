@@ -10,7 +10,6 @@
 // The answers are exactly the kd oracle's.
 
 #include <memory>
-#include <vector>
 
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/lcts/lcts.h"
@@ -73,10 +72,10 @@ class HlctsOracle final : public VisibilityOracle {
                        std::span<const IgnorePrims> ignore,
                        std::span<std::uint8_t> blocked, OracleCounters& counters) const;
     /// True when every cell of the cut is a leaf whose primitives are
-    /// `ignored` or have `hull` on one side of their plane (hull_misses_plane):
-    /// no segment inside the hull can be blocked.
+    /// `ignored` or have both ends' corners `a`, `b` on one side of their plane
+    /// (hull_misses_plane): no segment between the ends can be blocked.
     bool cut_holds_nothing_met(const Lcts& cut, const IgnorePrims& ignored,
-                               std::span<const Vec3> hull) const;
+                               std::span<const Vec3> a, std::span<const Vec3> b) const;
 
     const KdTree* m_tree;
     LctsFlags m_flags;
