@@ -5,10 +5,10 @@
 #include <utility>
 #include <string>
 
+#include "lcts/geometry/footprints.h"
 #include "lcts/geometry/polygon.h"
 #include "lcts/geometry/twins.h"
 #include "lcts/scene/error.h"
-#include "radiosity/footprints.h"
 
 namespace radiosity {
 namespace {
@@ -78,32 +78,6 @@ void add_convex(std::vector<InputPatch>& out, const InputPatch& proto,
     if (r - l == 2) add_piece(out, proto, {v[l], v[l + 1], v[r]});
 }
 
-// Convex cuts of the footprints resting on `prim`: each footprint itself when
-// convex, else its ear-clipped triangles.
-std::vector<std::vector<Vec3d>> footprint_cuts(FootprintFinder& finder,
-                                               std::uint32_t prim, const Vec3d& normal,
-                                               int axis_u, int axis_v) {
-    std::vector<std::vector<Vec3d>> cuts;
-    for (const std::vector<Vec3>& f : finder.resting_on(prim)) {
-        if (lcts::is_convex_polygon(f, normal, 1e-9)) {
-            cuts.emplace_back();
-            for (const Vec3& v : f) cuts.back().push_back(v.cast<double>());
-            continue;
-        }
-        for (const auto& t : lcts::triangulate_polygon(f, axis_u, axis_v))
-            cuts.push_back({f[t[0]].cast<double>(), f[t[1]].cast<double>(),
-                            f[t[2]].cast<double>()});
-    }
-    return cuts;
-}
-
-// The two coordinate axes most nearly spanning the plane of unit `normal`.
-std::pair<int, int> plane_axes(const Vec3d& normal) {
-    int drop = 0;
-    normal.cwiseAbs().maxCoeff(&drop);
-    return {(drop + 1) % 3, (drop + 2) % 3};
-}
-
 }  // namespace
 
 std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
@@ -111,7 +85,7 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
     const lcts::Geometry& g = scene.geometry;
     const double tolerance =
         1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
-    FootprintFinder finder(g, tolerance);
+    lcts::FootprintFinder finder(g, tolerance);
     const std::vector<std::uint32_t> twins =
         lcts::back_to_back_twins(g, static_cast<float>(tolerance));
     for (std::uint32_t prim = 0; prim < g.size(); ++prim) {
@@ -126,33 +100,9 @@ std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
         proto.reflectance = m.reflectance;
         proto.emission = m.emission;
         proto.two_sided = m.two_sided;
-        // Convex pieces of the primitive.
-        std::vector<std::vector<Vec3>> pieces;
-        const std::vector<Vec3> loop = lcts::vertex_loop(g, prim);
-        const Vec3d normal = lcts::newell_normal(loop).normalized();
-        const auto [axis_u, axis_v] = plane_axes(normal);
-        if (loop.size() == 3 || lcts::is_convex_polygon(loop, normal, 1e-9)) {
-            pieces.push_back(loop);
-        } else {
-            for (const auto& t : lcts::triangulate_polygon(loop, axis_u, axis_v))
-                pieces.push_back({loop[t[0]], loop[t[1]], loop[t[2]]});
-        }
-        // Remove what solids resting on the primitive cover: no light reaches
-        // it and none leaves it.
-        const std::vector<std::vector<Vec3d>> cuts =
-            footprint_cuts(finder, prim, normal, axis_u, axis_v);
-        if (cuts.empty()) {
-            for (const std::vector<Vec3>& p : pieces) add_convex(out, proto, p);
-            continue;
-        }
-        std::vector<std::vector<Vec3d>> whole;
-        for (const std::vector<Vec3>& p : pieces) {
-            whole.emplace_back();
-            for (const Vec3& v : p) whole.back().push_back(v.cast<double>());
-        }
-        const std::vector<std::vector<Vec3d>> open =
-            lcts::subtract_convex_polygons(std::move(whole), cuts, normal, tolerance);
-        for (const std::vector<Vec3d>& p : open) {
+        // What solids resting on the primitive cover is cut out: no light
+        // reaches it and none leaves it.
+        for (const std::vector<Vec3d>& p : finder.open_pieces(prim)) {
             std::vector<Vec3> v;
             for (const Vec3d& x : p) v.push_back(x.cast<float>());
             add_convex(out, proto, v);

@@ -177,6 +177,57 @@ TEST(ViewFactorMatrix, SubdividedWallsStillClose) {
     EXPECT_LT(r.max_reciprocity_error_after, 1e-9);
 }
 
+TEST(ViewFactorMatrix, TheFloorUnderABoxIsNoPartOfIt) {
+    // A 4×4×4 room facing inward with a unit box, open below, standing on its
+    // floor (z = 0). The floor under the box radiates nothing: the floor's
+    // area is 15, and every row sums to 1 (the floor's would be 15/16 if the
+    // footprint were kept).
+    const lcts::Scene scene = obj(R"(v 0 0 0
+v 4 0 0
+v 4 4 0
+v 0 4 0
+v 0 0 4
+v 4 0 4
+v 4 4 4
+v 0 4 4
+v 1.5 1.5 0
+v 2.5 1.5 0
+v 2.5 2.5 0
+v 1.5 2.5 0
+v 1.5 1.5 1
+v 2.5 1.5 1
+v 2.5 2.5 1
+v 1.5 2.5 1
+o floor
+f 1 2 3 4
+o ceiling
+f 5 8 7 6
+o walls
+f 1 5 6 2
+f 4 3 7 8
+f 1 4 8 5
+f 2 6 7 3
+o box
+f 13 14 15 16
+f 9 10 14 13
+f 11 12 16 15
+f 12 9 13 16
+f 10 11 15 14
+)");
+    const lcts::SurfaceSet set =
+        lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
+    ASSERT_EQ(set.surfaces.size(), 4u);
+    EXPECT_NEAR(set.surfaces[0].area, 15.0, 1e-5);
+    EXPECT_NEAR(set.surfaces[3].area, 5.0, 1e-5);
+    lcts::ViewFactorMatrix m = compute(scene, set, lcts::VisibilityMethod::Kd);
+    const lcts::ViewFactorReport r =
+        lcts::enforce_view_factors(m, lcts::Enforcement::None);
+    for (std::size_t i = 0; i < m.size(); ++i)
+        EXPECT_NEAR(r.row_sum_before[i], 1.0, 2e-3) << m.names[i];
+    // The box sees no part of itself, and nothing but the room.
+    EXPECT_EQ(m.f(3, 3), 0.0);
+}
+
 // Monte Carlo reference for bottom square [0,1]² at z = 0 (up) to top square
 // at z = 1 (down), with a blocker square [bx0,bx1]×[by0,by1] at z = 0.5: the
 // mean of A_top · cos cos / (π r²) over uniform point pairs that the blocker

@@ -1,8 +1,10 @@
 #include "lcts/viewfactor/surfaces.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
+#include "lcts/geometry/footprints.h"
 #include "lcts/geometry/polygon.h"
 #include "lcts/scene/load_util.h"
 
@@ -25,25 +27,6 @@ void add_piece(SurfaceSet& set, std::uint32_t surface, std::uint32_t prim,
     set.pieces.push_back(std::move(piece));
 }
 
-// Cuts primitive `prim` into convex pieces of surface `surface`.
-void add_primitive(SurfaceSet& set, const Geometry& g, std::uint32_t surface,
-                   std::uint32_t prim) {
-    if (g.type(prim) == PrimType::Triangle) {
-        const Triangle& t = g.triangle(prim);
-        add_piece(set, surface, prim, {t.v0, t.v0 + t.e1, t.v0 + t.e2});
-        return;
-    }
-    const std::span<const Vec3> v = g.polygon_vertices(prim);
-    const Vec3d normal = newell_normal(v);
-    if (is_convex_polygon(v, normal, 1e-9)) {
-        add_piece(set, surface, prim, std::vector<Vec3>(v.begin(), v.end()));
-        return;
-    }
-    const Polygon& poly = g.polygon(prim);
-    for (const auto& t : triangulate_polygon(v, poly.axis_u, poly.axis_v))
-        add_piece(set, surface, prim, {v[t[0]], v[t[1]], v[t[2]]});
-}
-
 std::uint32_t name_at(const std::vector<std::uint32_t>& index, std::uint32_t prim) {
     return prim < index.size() ? index[prim] : kNoName;
 }
@@ -63,6 +46,9 @@ SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {
     const bool ply =
         detail::to_lower(std::filesystem::path(scene.source).extension().string()) ==
         ".ply";
+    // What solids resting on a primitive cover is no part of its surface.
+    FootprintFinder finder(
+        g, 1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff())));
     SurfaceSet set;
     std::map<std::string, std::uint32_t> surface_of;
     std::map<std::string, int> faces_of;  // faces seen per object/group name
@@ -125,7 +111,11 @@ SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {
         } else {
             surface = it->second;
         }
-        add_primitive(set, g, surface, prim);
+        for (const std::vector<Vec3d>& p : finder.open_pieces(prim)) {
+            std::vector<Vec3> v;
+            for (const Vec3d& x : p) v.push_back(x.cast<float>());
+            add_piece(set, surface, prim, std::move(v));
+        }
     }
     // Surfaces whose every piece had zero area are dropped.
     std::vector<Surface> kept;

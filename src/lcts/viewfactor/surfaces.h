@@ -72,11 +72,14 @@ struct SurfaceSet {
 /// each name. A primitive standing alone (polygon grouping, or no object or
 /// group name) is called "NAME.k" for the k-th face (from 1) of a named OBJ
 /// object or group, else "faceK" for PLY face K (from 0), "lineN" for the
-/// primitive on source line N (NFF, OBJ), or "primK" for primitive id K. Triangles and
-/// convex polygons are one piece each; concave polygons are ear-clipped into triangles.
-/// Spheres and cones belong to no surface (they only occlude). Names are unique: a
-/// repeated name gets "#2",
-/// "#3"... (polygon grouping only; other groupings merge equal names).
+/// primitive on source line N (NFF, OBJ), or "primK" for primitive id K. A
+/// primitive's pieces are FootprintFinder::open_pieces (tolerance 1e-6 × the
+/// scene's extent): triangles and convex polygons are one piece each, concave
+/// polygons are ear-clipped, and what solids resting on a primitive cover (the
+/// floor under a box without a bottom) is cut out, so a surface's area is the
+/// area that radiates. Spheres and cones belong to no surface (they only
+/// occlude). Names are unique: a repeated name gets "#2", "#3"... (polygon
+/// grouping only; other groupings merge equal names).
 SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping);
 
 }  // namespace lcts

@@ -1,4 +1,4 @@
-#include "radiosity/footprints.h"
+#include "lcts/geometry/footprints.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,19 +8,17 @@
 
 #include "lcts/geometry/polygon.h"
 
-namespace radiosity {
-using lcts::Vec3;
-using lcts::Vec3d;
+namespace lcts {
 
-FootprintFinder::FootprintFinder(const lcts::Geometry& g, double tolerance)
+FootprintFinder::FootprintFinder(const Geometry& g, double tolerance)
     : m_geometry(g), m_tolerance(tolerance), m_box(g.bounds()), m_stamp(g.size(), 0) {
     // About eight primitives per cell.
     m_cells = std::clamp(static_cast<int>(std::cbrt(g.size() / 8.0)), 1, 64);
     m_grid.resize(static_cast<std::size_t>(m_cells) * m_cells * m_cells);
     for (std::uint32_t q = 0; q < g.size(); ++q) {
-        const lcts::PrimType t = g.type(q);
-        if (t == lcts::PrimType::Sphere || t == lcts::PrimType::Cone) continue;
-        const lcts::Aabb b = g.bounds(q);
+        const PrimType t = g.type(q);
+        if (t == PrimType::Sphere || t == PrimType::Cone) continue;
+        const Aabb b = g.bounds(q);
         for (int i = cell(b.lo.x(), 0); i <= cell(b.hi.x(), 0); ++i)
             for (int j = cell(b.lo.y(), 1); j <= cell(b.hi.y(), 1); ++j)
                 for (int k = cell(b.lo.z(), 2); k <= cell(b.hi.z(), 2); ++k)
@@ -30,16 +28,17 @@ FootprintFinder::FootprintFinder(const lcts::Geometry& g, double tolerance)
 }
 
 int FootprintFinder::cell(double x, int axis) const {
-    const double size = std::max(static_cast<double>(m_box.hi[axis] - m_box.lo[axis]), 1e-30);
+    const double size =
+        std::max(static_cast<double>(m_box.hi[axis] - m_box.lo[axis]), 1e-30);
     const double c = (x - m_box.lo[axis]) / size * m_cells;
     // Clamped before the conversion: along an axis of a flat scene (size 1e-30)
     // a query box reaches far outside the range of int.
     return c >= 1.0 ? static_cast<int>(std::min(c, m_cells - 1.0)) : 0;
 }
 
-void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
+void FootprintFinder::collect(const Aabb& box, const Plane& plane,
                               std::vector<Edge>& edges) {
-    const lcts::Geometry& g = m_geometry;
+    const Geometry& g = m_geometry;
     const double tolerance = m_tolerance;
     auto height = [&](const Vec3& v) {
         return plane.normal.dot(v.cast<double>() - plane.origin);
@@ -52,7 +51,7 @@ void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
                     if (m_stamp[q] == m_query || q == plane.prim) continue;
                     m_stamp[q] = m_query;
                     // Its bounds must reach the plane and its front.
-                    const lcts::Aabb b = g.bounds(q);
+                    const Aabb b = g.bounds(q);
                     const Vec3d blo = b.lo.cast<double>(), bhi = b.hi.cast<double>();
                     Vec3d low, high;
                     for (int c = 0; c < 3; ++c) {
@@ -62,7 +61,7 @@ void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
                     if (plane.normal.dot(low - plane.origin) > tolerance ||
                         plane.normal.dot(high - plane.origin) <= tolerance)
                         continue;
-                    const std::vector<Vec3> v = lcts::vertex_loop(g, q);
+                    const std::vector<Vec3> v = vertex_loop(g, q);
                     if (v.size() < 3) continue;
                     bool behind = false, in_front = false;
                     for (const Vec3& p : v) {
@@ -72,7 +71,7 @@ void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
                     }
                     if (behind || !in_front) continue;
                     // Its bottom edges, the covered side on the left.
-                    const Vec3d nq = lcts::newell_normal(v);
+                    const Vec3d nq = newell_normal(v);
                     for (std::size_t e = 0; e < v.size(); ++e) {
                         const Vec3& a = v[e];
                         const Vec3& c = v[(e + 1) % v.size()];
@@ -90,13 +89,13 @@ void FootprintFinder::collect(const lcts::Aabb& box, const Plane& plane,
 }
 
 std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
-    const std::vector<Vec3> base = lcts::vertex_loop(m_geometry, prim);
+    const std::vector<Vec3> base = vertex_loop(m_geometry, prim);
     if (base.size() < 3) return {};
     std::vector<std::pair<std::uint32_t, std::vector<Vec3>>> loops;
-    const Plane plane{lcts::newell_normal(base).normalized(), base[0].cast<double>(), prim};
+    const Plane plane{newell_normal(base).normalized(), base[0].cast<double>(), prim};
     const Vec3 pad = Vec3::Constant(static_cast<float>(m_tolerance));
-    auto around = [&](const lcts::Aabb& b) {
-        lcts::Aabb out = b;
+    auto around = [&](const Aabb& b) {
+        Aabb out = b;
         out.lo -= pad;
         out.hi += pad;
         return out;
@@ -165,7 +164,7 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
             }
             std::size_t next = continuation(end);
             if (next == edges.size()) {
-                lcts::Aabb at;
+                Aabb at;
                 at.extend(end);
                 collect(around(at), plane, edges);
                 next = continuation(end);
@@ -183,10 +182,11 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
             least = std::min(least, edges[k].prim);
         }
         for (std::size_t k = 0; k < loop.size(); ++k)
-            twice_area += loop[k].cast<double>().cross(
-                loop[(k + 1) % loop.size()].cast<double>());
+            twice_area +=
+                loop[k].cast<double>().cross(loop[(k + 1) % loop.size()].cast<double>());
         // Counter-clockwise: covered inside. Clockwise: free space inside.
-        if (twice_area.dot(plane.normal) > 0.0) loops.emplace_back(least, std::move(loop));
+        if (twice_area.dot(plane.normal) > 0.0)
+            loops.emplace_back(least, std::move(loop));
     }
     std::sort(loops.begin(), loops.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -195,4 +195,41 @@ std::vector<std::vector<Vec3>> FootprintFinder::resting_on(std::uint32_t prim) {
     return out;
 }
 
-}  // namespace radiosity
+namespace {
+
+// The two coordinate axes most nearly spanning the plane of unit `normal`.
+std::pair<int, int> plane_axes(const Vec3d& normal) {
+    int drop = 0;
+    normal.cwiseAbs().maxCoeff(&drop);
+    return {(drop + 1) % 3, (drop + 2) % 3};
+}
+
+// `loop` as convex pieces: itself when convex, else its ear-clipped triangles.
+void append_convex(std::span<const Vec3> loop, const Vec3d& normal,
+                   std::vector<std::vector<Vec3d>>& out) {
+    std::vector<Vec3d> d;
+    for (const Vec3& v : loop) d.push_back(v.cast<double>());
+    if (loop.size() == 3 || is_convex_polygon(loop, normal, 1e-9)) {
+        out.push_back(std::move(d));
+        return;
+    }
+    const auto [axis_u, axis_v] = plane_axes(normal);
+    for (const auto& t : triangulate_polygon(loop, axis_u, axis_v))
+        out.push_back({d[t[0]], d[t[1]], d[t[2]]});
+}
+
+}  // namespace
+
+std::vector<std::vector<Vec3d>> FootprintFinder::open_pieces(std::uint32_t prim) {
+    const std::vector<Vec3> loop = vertex_loop(m_geometry, prim);
+    if (loop.size() < 3) return {};
+    const Vec3d normal = newell_normal(loop).normalized();
+    std::vector<std::vector<Vec3d>> pieces;
+    append_convex(loop, normal, pieces);
+    std::vector<std::vector<Vec3d>> cuts;
+    for (const std::vector<Vec3>& f : resting_on(prim)) append_convex(f, normal, cuts);
+    if (cuts.empty()) return pieces;
+    return subtract_convex_polygons(std::move(pieces), cuts, normal, m_tolerance);
+}
+
+}  // namespace lcts
