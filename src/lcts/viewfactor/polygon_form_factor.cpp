@@ -135,6 +135,13 @@ double edge_pair_integral(const Edge& ei, const Edge& ej, double tol, int depth)
     return sum;
 }
 
+// The mean of a polygon's vertices.
+Vec3d centroid(std::span<const Vec3d> poly) {
+    Vec3d c = Vec3d::Zero();
+    for (const Vec3d& p : poly) c += p;
+    return c / static_cast<double>(poly.size());
+}
+
 // Keeps the part of `poly` with n·(x − o) >= 0 (Sutherland–Hodgman).
 std::vector<Vec3d> clip_front(std::span<const Vec3d> poly, const Vec3d& n,
                               const Vec3d& o) {
@@ -185,24 +192,23 @@ double polygon_area(std::span<const Vec3d> poly) {
     return 0.5 * newell_normal_d(poly).norm();
 }
 
+std::pair<std::vector<Vec3d>, std::vector<Vec3d>> exchanging_parts(
+    std::span<const Vec3d> a, std::span<const Vec3d> b) {
+    if (a.size() < 3 || b.size() < 3) return {};
+    const Vec3d na = newell_normal_d(a), nb = newell_normal_d(b);
+    if (!(na.norm() > 0.0) || !(nb.norm() > 0.0)) return {};
+    return {clip_front(a, nb.normalized(), centroid(b)),
+            clip_front(b, na.normalized(), centroid(a))};
+}
+
 double polygon_exchange_area(std::span<const Vec3d> a, std::span<const Vec3d> b,
                              const ContourOptions& options) {
-    if (a.size() < 3 || b.size() < 3) return 0.0;
-    const Vec3d na = newell_normal_d(a), nb = newell_normal_d(b);
-    if (!(na.norm() > 0.0) || !(nb.norm() > 0.0)) return 0.0;
-    const Vec3d ua = na.normalized(), ub = nb.normalized();
-
-    // Polygon centres: each side's plane through its vertex centroid.
-    Vec3d ca = Vec3d::Zero(), cb = Vec3d::Zero();
-    for (const Vec3d& p : a) ca += p;
-    for (const Vec3d& p : b) cb += p;
-    ca /= static_cast<double>(a.size());
-    cb /= static_cast<double>(b.size());
-
     // Only what lies in front of the other polygon exchanges radiation.
-    const std::vector<Vec3d> a_front = clip_front(a, ub, cb);
-    const std::vector<Vec3d> b_front = clip_front(b, ua, ca);
+    const auto [a_front, b_front] = exchanging_parts(a, b);
     if (a_front.size() < 3 || b_front.size() < 3) return 0.0;
+    const Vec3d ua = newell_normal_d(a).normalized(),
+                ub = newell_normal_d(b).normalized();
+    const Vec3d ca = centroid(a), cb = centroid(b);
     // Nothing in front by more than rounding (coplanar, touching the plane
     // only, or faces of a convex solid meeting at an edge, from float input).
     auto height = [](const std::vector<Vec3d>& poly, const Vec3d& n, const Vec3d& o) {

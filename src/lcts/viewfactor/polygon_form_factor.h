@@ -8,6 +8,8 @@
 // share an edge or touch at a vertex (where ln r is singular) converge too.
 
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "lcts/geometry/vec.h"
 
@@ -33,6 +35,14 @@ struct ContourOptions {
 /// share an edge or a vertex or touch.
 double polygon_exchange_area(std::span<const Vec3d> a, std::span<const Vec3d> b,
                              const ContourOptions& options = {});
+
+/// The parts of planar polygons `a` and `b` that can exchange radiation: each
+/// clipped to the closed half-space in front of the other's plane (through
+/// its vertex centroid, normal as in polygon_exchange_area). Either may come
+/// back with fewer than 3 vertices (nothing in front); a degenerate polygon
+/// gives two empty parts.
+std::pair<std::vector<Vec3d>, std::vector<Vec3d>> exchanging_parts(
+    std::span<const Vec3d> a, std::span<const Vec3d> b);
 
 /// F_ab = polygon_exchange_area(a, b) / area(a); 0 for a zero-area `a`.
 double polygon_form_factor(std::span<const Vec3d> a, std::span<const Vec3d> b,

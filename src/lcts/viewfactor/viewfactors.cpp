@@ -286,8 +286,13 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
                     std::uint64_t seed = (static_cast<std::uint64_t>(p) << 32) ^ q;
                     PairResult r;
                     r.q = q;
-                    refiner.refine(pieces[p], pieces[q], g, budget, 0, nullptr,
-                                   splitmix64(seed), r, work[p]);
+                    // Only what lies in front of the other piece exchanges:
+                    // the oracle's shaft and samples cover just that.
+                    auto [front_p, front_q] = exchanging_parts(pieces[p].d, pieces[q].d);
+                    refiner.refine(
+                        make_poly(std::move(front_p), pieces[p].prim, pieces[p].twin),
+                        make_poly(std::move(front_q), pieces[q].prim, pieces[q].twin), g,
+                        budget, 0, nullptr, splitmix64(seed), r, work[p]);
                     results[p].push_back(r);
                 }
             }
