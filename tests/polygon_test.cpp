@@ -148,6 +148,47 @@ TEST(Polygon, SubtractManyCutsEqualsCuttingEveryPieceInTurn) {
     }
 }
 
+// Merging the pieces a floor leaves around many footprints: fewer pieces, each
+// convex, covering every sampled point of the floor exactly as the unmerged
+// pieces do (once, or not at all under a footprint), with the same area.
+TEST(Polygon, MergedPiecesCoverTheSameRegionConvexly) {
+    const Frame f = tilted_frame();
+    const double tol = 1e-9;
+    for (std::uint32_t seed = 0; seed < 4; ++seed) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        const std::vector<std::vector<Vec3d>> floor = {
+            {f.at(-1, -1), f.at(1, -1), f.at(1, 1), f.at(-1, 1)}};
+        std::vector<std::vector<Vec3d>> cuts;
+        for (int k = 0; k < 40; ++k)
+            cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2,
+                                         2.4 * unit(rng) - 1.2, 0.02 + 0.1 * unit(rng)));
+        const auto pieces = subtract_convex_polygons(floor, cuts, f.n, tol);
+        const auto merged = merge_convex_pieces(pieces, f.n, tol);
+        EXPECT_LT(merged.size(), pieces.size()) << "seed " << seed;
+        double sum_pieces = 0.0, sum_merged = 0.0;
+        for (const auto& p : pieces) sum_pieces += area(p, f.n);
+        for (const auto& p : merged) {
+            sum_merged += area(p, f.n);
+            const std::size_t n = p.size();
+            for (std::size_t i = 0; i < n; ++i) {
+                const Vec3d e0 = p[(i + 1) % n] - p[i],
+                            e1 = p[(i + 2) % n] - p[(i + 1) % n];
+                EXPECT_GT(e0.cross(e1).dot(f.n), 0.0) << "seed " << seed;
+            }
+        }
+        EXPECT_NEAR(sum_merged, sum_pieces, 1e-12) << "seed " << seed;
+        for (int k = 0; k < 2000; ++k) {
+            const Vec3d x = f.at(2 * unit(rng) - 1, 2 * unit(rng) - 1);
+            int before = 0, after = 0;
+            for (const auto& p : pieces) before += inside(p, f.n, x, 1e-9);
+            for (const auto& p : merged) after += inside(p, f.n, x, 1e-9);
+            if (before > 1) continue;  // on a shared edge
+            EXPECT_EQ(after, before) << "seed " << seed;
+        }
+    }
+}
+
 TEST(Polygon, SubtractConvexSpecialCases) {
     const Frame f = tilted_frame();
     auto square = [&](double x0, double y0, double x1, double y1) {

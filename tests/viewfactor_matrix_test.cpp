@@ -9,6 +9,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "lcts/geometry/polygon.h"
 #include "lcts/kdtree/kdtree.h"
 #include "lcts/scene/load.h"
 #include "lcts/viewfactor/viewfactors.h"
@@ -100,7 +101,8 @@ f 2 5 6
 }
 
 TEST(Surfaces, ConcavePolygonsBecomeConvexPieces) {
-    // An L-shaped hexagon: four triangles after ear clipping, area 3.
+    // An L-shaped hexagon, area 3: its four ear-clipped triangles merge into
+    // two convex pieces, the fewest there can be.
     const lcts::Scene scene = obj(R"(v 0 0 0
 v 2 0 0
 v 2 1 0
@@ -113,7 +115,9 @@ f 1 2 3 4 5 6
     const lcts::SurfaceSet set =
         lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
     ASSERT_EQ(set.surfaces.size(), 1u);
-    EXPECT_EQ(set.pieces.size(), 4u);
+    EXPECT_EQ(set.pieces.size(), 2u);
+    for (const lcts::SurfacePiece& p : set.pieces)
+        EXPECT_TRUE(lcts::is_convex_polygon(p.vertices, p.normal));
     EXPECT_NEAR(set.surfaces[0].area, 3.0, 1e-6);
 }
 

@@ -76,6 +76,66 @@ bool is_convex_polygon(std::span<const Vec3> verts, const Vec3d& normal,
     return true;
 }
 
+namespace {
+
+// The union of convex loops `a` and `b` when they share a whole edge (a's edge
+// i→i+1 is b's edge j+1→j) and the union is convex, without the vertices it
+// leaves collinear; empty otherwise.
+std::vector<Vec3d> convex_union(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b,
+                                const Vec3d& normal, double tolerance) {
+    const double tol2 = tolerance * tolerance;
+    const std::size_t n = a.size(), m = b.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = 0; j < m; ++j) {
+            if ((a[(i + 1) % n] - b[j]).squaredNorm() > tol2 ||
+                (a[i] - b[(j + 1) % m]).squaredNorm() > tol2)
+                continue;
+            // a from i+1 round to i, then b from j+2 round to j−1.
+            std::vector<Vec3d> loop;
+            for (std::size_t k = 1; k <= n; ++k) loop.push_back(a[(i + k) % n]);
+            for (std::size_t k = 2; k < m; ++k) loop.push_back(b[(j + k) % m]);
+            // Drop corners on the line of their neighbours; refuse a reflex one.
+            std::vector<Vec3d> kept;
+            const std::size_t len = loop.size();
+            for (std::size_t k = 0; k < len; ++k) {
+                const Vec3d& prev = loop[(k + len - 1) % len];
+                const Vec3d& next = loop[(k + 1) % len];
+                const Vec3d chord = next - prev;
+                const double turn = chord.cross(loop[k] - prev).dot(normal);
+                // The corner's distance beyond the chord between its
+                // neighbours: positive where convex, negative where reflex.
+                const double height = -turn / std::max(chord.norm(), 1e-300);
+                if (height < -tolerance) return {};
+                if (height > tolerance) kept.push_back(loop[k]);
+            }
+            if (kept.size() < 3) return {};
+            return kept;
+        }
+    }
+    return {};
+}
+
+}  // namespace
+
+std::vector<std::vector<Vec3d>> merge_convex_pieces(
+    std::vector<std::vector<Vec3d>> pieces, const Vec3d& normal, double tolerance) {
+    for (bool merged = true; merged;) {
+        merged = false;
+        for (std::size_t a = 0; a < pieces.size(); ++a) {
+            for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+                std::vector<Vec3d> u =
+                    convex_union(pieces[a], pieces[b], normal, tolerance);
+                if (u.empty()) continue;
+                pieces[a] = std::move(u);
+                pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(b));
+                b = a;  // look again at every piece against the grown one
+                merged = true;
+            }
+        }
+    }
+    return pieces;
+}
+
 std::vector<Vec3> vertex_loop(const Geometry& geometry, std::uint32_t prim) {
     switch (geometry.type(prim)) {
         case PrimType::Triangle: {

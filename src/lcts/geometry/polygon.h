@@ -45,6 +45,15 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     std::vector<std::vector<Vec3d>> pieces, std::span<const std::vector<Vec3d>> cuts,
     const Vec3d& normal, double tolerance);
 
+/// Convex pieces of one planar region (counter-clockwise about unit `normal`,
+/// not overlapping, as subtract_convex_polygons leaves them) merged two at a
+/// time wherever they share a whole edge (both ends within `tolerance`) and
+/// their union is convex, until no such pair is left; vertices the merge
+/// leaves collinear (within `tolerance` of the line through their
+/// neighbours) are dropped. The pieces cover the same region.
+std::vector<std::vector<Vec3d>> merge_convex_pieces(
+    std::vector<std::vector<Vec3d>> pieces, const Vec3d& normal, double tolerance);
+
 /// The vertex loop of a triangle, polygon or patch primitive (a triangle's
 /// corners as v0, v0 + e1, v0 + e2); empty for spheres and cones.
 std::vector<Vec3> vertex_loop(const Geometry& geometry, std::uint32_t prim);

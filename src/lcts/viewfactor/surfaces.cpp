@@ -47,8 +47,9 @@ SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {
         detail::to_lower(std::filesystem::path(scene.source).extension().string()) ==
         ".ply";
     // What solids resting on a primitive cover is no part of its surface.
-    FootprintFinder finder(
-        g, 1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff())));
+    const double tolerance =
+        1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
+    FootprintFinder finder(g, tolerance);
     SurfaceSet set;
     std::map<std::string, std::uint32_t> surface_of;
     std::map<std::string, int> faces_of;  // faces seen per object/group name
@@ -111,7 +112,10 @@ SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {
         } else {
             surface = it->second;
         }
-        for (const std::vector<Vec3d>& p : finder.open_pieces(prim)) {
+        // As few pieces as convexity allows: each piece pair costs a query.
+        const Vec3d normal = newell_normal(vertex_loop(g, prim)).normalized();
+        for (const std::vector<Vec3d>& p :
+             merge_convex_pieces(finder.open_pieces(prim), normal, tolerance)) {
             std::vector<Vec3> v;
             for (const Vec3d& x : p) v.push_back(x.cast<float>());
             add_piece(set, surface, prim, std::move(v));

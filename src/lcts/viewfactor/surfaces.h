@@ -77,7 +77,8 @@ struct SurfaceSet {
 /// scene's extent): triangles and convex polygons are one piece each, concave
 /// polygons are ear-clipped, and what solids resting on a primitive cover (the
 /// floor under a box without a bottom) is cut out, so a surface's area is the
-/// area that radiates. Spheres and cones belong to no surface (they only
+/// area that radiates; the pieces are then merged where convexity allows
+/// (merge_convex_pieces). Spheres and cones belong to no surface (they only
 /// occlude). Names are unique: a repeated name gets "#2", "#3"... (polygon
 /// grouping only; other groupings merge equal names).
 SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping);
