@@ -5,6 +5,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -178,13 +179,18 @@ class Refiner {
         std::uint64_t st = seed;
         const bool split_receiver = r.area >= s.area;
         const auto [half0, half1] = split(split_receiver ? r : s);
-        for (const Poly* half : {&half0, &half1}) {
-            const Poly& hr = split_receiver ? *half : r;
-            const Poly& hs = split_receiver ? s : *half;
-            const double gh = polygon_exchange_area(hr.d, hs.d);
-            if (gh > 0.0)
-                refine(hr, hs, gh, child_budget, depth + 1, a.state.get(), splitmix64(st),
-                       out, work);
+        // The halves' exchange areas add up to the whole's: one contour
+        // integral gives both (a remainder within rounding of 0 is 0).
+        const double g0 = split_receiver ? polygon_exchange_area(half0.d, s.d)
+                                         : polygon_exchange_area(r.d, half0.d);
+        const std::array<double, 2> gh{g0, g - g0 > 1e-12 * g ? g - g0 : 0.0};
+        for (int k = 0; k < 2; ++k) {
+            const Poly& half = k == 0 ? half0 : half1;
+            const Poly& hr = split_receiver ? half : r;
+            const Poly& hs = split_receiver ? s : half;
+            if (gh[k] > 0.0)
+                refine(hr, hs, gh[k], child_budget, depth + 1, a.state.get(),
+                       splitmix64(st), out, work);
         }
     }
 
