@@ -221,6 +221,18 @@ bool Refinement::round() {
     parallel_each(before, [&](std::size_t r) {
         const auto rid = static_cast<std::uint32_t>(r);
         std::vector<Link>& links = m_sol.links[r];
+        // Room for every link the decisions can make, so that no list grows
+        // past its size: four per refined link, on r or on its children.
+        std::size_t on_r = 0, on_children = 0;
+        for (const std::uint8_t d : decisions[r]) {
+            on_r += d == kKeep ? 1 : d == kRefineSource ? 4 : 0;
+            on_children += d == kRefineReceiver ? 1 : 0;
+        }
+        own[r].reserve(on_r);
+        if (on_children > 0)
+            for (int k = 0; k < 4; ++k)
+                from_parent[static_cast<std::size_t>(el[r].first_child + k)].reserve(
+                    on_children);
         for (std::size_t i = 0; i < links.size(); ++i) {
             Link& l = links[i];
             const auto d = static_cast<Decision>(decisions[r][i]);
@@ -245,24 +257,28 @@ bool Refinement::round() {
                 }
             }
         }
+        // The old links and their states are spent.
+        std::vector<Link>().swap(links);
+        std::vector<lcts::OracleStatePtr>().swap(m_states[r]);
     });
     m_sol.links.resize(after);
     m_states.resize(after);
     parallel_each(after, [&](std::size_t e) {
         std::vector<Link>& links = m_sol.links[e];
         std::vector<lcts::OracleStatePtr>& states = m_states[e];
-        links.clear();
-        states.clear();
+        const std::size_t count =
+            from_parent[e].size() + (e < before ? own[e].size() : 0);
+        links.reserve(count);
+        states.reserve(count);
         auto append = [&](std::vector<EvaluatedLink>& list) {
             for (EvaluatedLink& l : list) {
                 links.push_back(std::move(l.link));
                 states.push_back(std::move(l.state));
             }
+            std::vector<EvaluatedLink>().swap(list);
         };
         append(from_parent[e]);
         if (e < before) append(own[e]);
-        links.shrink_to_fit();
-        states.shrink_to_fit();
     });
     weigh_sources();
     return true;
