@@ -172,6 +172,10 @@ TEST(ViewFactorMatrix, SubdividedWallsStillClose) {
         lcts::make_surfaces(scene, lcts::SurfaceGrouping::Polygon);
     ASSERT_EQ(set.surfaces.size(), 54u);
     lcts::ViewFactorMatrix m = compute(scene, set, lcts::VisibilityMethod::Shaft);
+    // Nothing lies between the pieces: every pair is exact, with no error,
+    // although each pair's segments pass the neighbours on its walls.
+    EXPECT_EQ(m.stats.pairs_above_eps, 0u);
+    EXPECT_EQ(*std::max_element(m.bound.begin(), m.bound.end()), 0.0);
     const lcts::ViewFactorReport r =
         lcts::enforce_view_factors(m, lcts::Enforcement::Closure);
     // Float vertices (thirds) limit the areas' accuracy to about 1e-7.

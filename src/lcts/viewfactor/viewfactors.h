@@ -99,7 +99,8 @@ class RowExchange {
 /// rays has error 0. Otherwise the error is the standard error G·√(V(1−V)/m)
 /// with m the effective sample size (Σw)²/Σw² of the segments' kernel
 /// weights; when all segments agree, the pair is exact if they met no other
-/// primitive (no intersection tests), else V(1−V) is taken from the Laplace
+/// primitive (no intersection tests but OracleCounters::end_plane_tests),
+/// else V(1−V) is taken from the Laplace
 /// estimate (k+1)/(m+2) and the query repeated with 4× the segments. A pair
 /// whose error exceeds its share of eps·min(A_i, A_j) (shares add in
 /// quadrature to the whole; halved within one surface) is split in two (its

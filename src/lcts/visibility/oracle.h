@@ -116,6 +116,10 @@ struct OracleCounters {
     std::uint64_t rays = 0;                ///< segments cast
     std::uint64_t traversal_steps = 0;     ///< acceleration-structure nodes visited
     std::uint64_t intersections = 0;       ///< ray–primitive tests
+    /// Of those, tests against planar primitives whose plane has both ends
+    /// of the link on one side, which a segment can meet only at an end
+    /// point (the shaft oracle's boundary candidates; 0 for other oracles).
+    std::uint64_t end_plane_tests = 0;
     std::uint64_t links_without_rays = 0;  ///< queries decided without casting
     std::uint64_t boundary_rays = 0;       ///< shaft boundary segments traced (hlcts)
     /// Work building per-link state: kd nodes visited by boundary segments
@@ -130,6 +134,7 @@ struct OracleCounters {
         rays += o.rays;
         traversal_steps += o.traversal_steps;
         intersections += o.intersections;
+        end_plane_tests += o.end_plane_tests;
         links_without_rays += o.links_without_rays;
         boundary_rays += o.boundary_rays;
         construction_steps += o.construction_steps;

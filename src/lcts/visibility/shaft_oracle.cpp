@@ -348,6 +348,7 @@ void ShaftOracle::test_segments(std::span<const Ray> segments,
             near &= ~ignoring(first, packet.count, bp.prim);
             if (near == 0) continue;
             counters.intersections += static_cast<std::uint64_t>(std::popcount(near));
+            counters.end_plane_tests += static_cast<std::uint64_t>(std::popcount(near));
             open &= ~packet_hits(g, bp.prim, packet, near);
         }
         for (int i = 0; i < packet.count; ++i)
