@@ -126,12 +126,11 @@ class Refiner {
             double var = v * (1.0 - v);
             partial = var > 0.0;
             // An answer every segment agrees on is exact when the segments met
-            // no other primitive on their way (tests against a primitive
-            // whose plane the segments touch only at their ends, such as a
-            // wall beside the piece or a neighbour on its own wall, do not
-            // count); when
-            // they did (something lies in the shaft) it gets the error of the
-            // Laplace estimate (k + 1)/(n + 2), and more segments are cast
+            // no other primitive on their way (tests against a primitive whose
+            // plane the segments touch only at their ends, such as a wall
+            // beside the piece or a neighbour on its own wall, do not count);
+            // when they did (something lies in the shaft) it gets the error of
+            // the Laplace estimate (k + 1)/(n + 2), and more segments are cast
             // (up to 4 times the base count) before the pair is split.
             if (!partial && c.intersections == c.end_plane_tests) {
                 out.visible += g * v;
