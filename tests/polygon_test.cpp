@@ -41,6 +41,18 @@ std::vector<Vec3d> random_convex(const Frame& f, std::mt19937& rng, double cx, d
     return out;
 }
 
+// `count` random convex cuts over the square [-1, 1]² of the frame's plane and
+// around it: they overlap each other, stick out of the square or miss it.
+std::vector<std::vector<Vec3d>> random_footprints(const Frame& f, std::mt19937& rng,
+                                                  int count) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<std::vector<Vec3d>> cuts;
+    for (int k = 0; k < count; ++k)
+        cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2, 2.4 * unit(rng) - 1.2,
+                                     0.02 + 0.1 * unit(rng)));
+    return cuts;
+}
+
 // Strictly inside a convex loop counter-clockwise about n, by more than `margin`.
 bool inside(const std::vector<Vec3d>& loop, const Vec3d& n, const Vec3d& p,
             double margin) {
@@ -126,14 +138,10 @@ TEST(Polygon, SubtractManyCutsEqualsCuttingEveryPieceInTurn) {
     const double tol = 1e-9;
     for (std::uint32_t seed = 0; seed < 4; ++seed) {
         std::mt19937 rng(seed);
-        std::uniform_real_distribution<double> unit(0.0, 1.0);
         const std::vector<std::vector<Vec3d>> floor = {
             {f.at(-1, -1), f.at(0.2, -1), f.at(0.2, 1), f.at(-1, 1)},
             {f.at(0.2, -1), f.at(1, -1), f.at(1, 1), f.at(0.2, 1)}};
-        std::vector<std::vector<Vec3d>> cuts;
-        for (int k = 0; k < 300; ++k)
-            cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2,
-                                         2.4 * unit(rng) - 1.2, 0.02 + 0.1 * unit(rng)));
+        const std::vector<std::vector<Vec3d>> cuts = random_footprints(f, rng, 300);
         std::vector<std::vector<Vec3d>> expect = floor;
         for (const auto& cut : cuts) {
             std::vector<std::vector<Vec3d>> rest;
@@ -159,10 +167,7 @@ TEST(Polygon, MergedPiecesCoverTheSameRegionConvexly) {
         std::uniform_real_distribution<double> unit(0.0, 1.0);
         const std::vector<std::vector<Vec3d>> floor = {
             {f.at(-1, -1), f.at(1, -1), f.at(1, 1), f.at(-1, 1)}};
-        std::vector<std::vector<Vec3d>> cuts;
-        for (int k = 0; k < 40; ++k)
-            cuts.push_back(random_convex(f, rng, 2.4 * unit(rng) - 1.2,
-                                         2.4 * unit(rng) - 1.2, 0.02 + 0.1 * unit(rng)));
+        const std::vector<std::vector<Vec3d>> cuts = random_footprints(f, rng, 40);
         const auto pieces = subtract_convex_polygons(floor, cuts, f.n, tol);
         const auto merged = merge_convex_pieces(pieces, f.n, tol);
         EXPECT_LT(merged.size(), pieces.size()) << "seed " << seed;
