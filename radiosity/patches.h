@@ -30,13 +30,14 @@ struct InputPatch {
 /// triangles and convex quads are kept; convex n-gons (n > 4) become a strip of
 /// quads (plus a triangle for odd n) paired from both ends of the vertex loop;
 /// concave polygons are ear-clipped into triangles. The footprints of solids
-/// resting on a primitive (lcts::FootprintFinder::open_pieces, tolerance 1e-6 × the
-/// scene's extent) are cut out first: the convex pieces left around them become patches
-/// the same way, and the covered part makes none. Spheres and cones make no patches (they
-/// only occlude). Zero-area pieces are dropped. A piece of a two-sided material
-/// (lcts::Material::two_sided) is followed by its back: the same piece reversed, on the
-/// same primitive, so that each side is one element that emits and receives on its own.
-/// Each patch names its primitive's back-to-back twin (lcts::back_to_back_twins, the same
+/// resting on a primitive (lcts::FootprintFinder::open_pieces, tolerance 1e-6 ×
+/// the scene's extent) are cut out first: the convex pieces left around them
+/// become patches the same way, and the covered part makes none. Spheres and
+/// cones make no patches (they only occlude). Zero-area pieces are dropped. A
+/// piece of a two-sided material (lcts::Material::two_sided) is followed by its
+/// back: the same piece reversed, on the same primitive, so that each side is
+/// one element that emits and receives on its own. Each patch names its
+/// primitive's back-to-back twin (lcts::back_to_back_twins, the same
 /// tolerance), which its links' segments ignore.
 /// Throws lcts::InputError (file Scene::source, line Scene::prim_line of the
 /// primitive) when a used material's reflectance is outside [0,1) or its
