@@ -83,8 +83,7 @@ void add_convex(std::vector<InputPatch>& out, const InputPatch& proto,
 std::vector<InputPatch> make_patches(const lcts::Scene& scene) {
     std::vector<InputPatch> out;
     const lcts::Geometry& g = scene.geometry;
-    const double tolerance =
-        1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
+    const double tolerance = lcts::contact_tolerance(g);
     lcts::FootprintFinder finder(g, tolerance);
     const std::vector<std::uint32_t> twins =
         lcts::back_to_back_twins(g, static_cast<float>(tolerance));

@@ -10,6 +10,11 @@
 
 namespace lcts {
 
+double contact_tolerance(const Geometry& geometry) {
+    return 1e-6 *
+           static_cast<double>(std::max(1e-30f, geometry.bounds().extent().maxCoeff()));
+}
+
 FootprintFinder::FootprintFinder(const Geometry& g, double tolerance)
     : m_geometry(g), m_tolerance(tolerance), m_box(g.bounds()), m_stamp(g.size(), 0) {
     // About eight primitives per cell.

@@ -10,6 +10,11 @@
 
 namespace lcts {
 
+/// The length within which contact is decided in `geometry`: 1e-6 of its
+/// largest extent (which vertices lie in a plane, which edges meet, which
+/// faces are back-to-back twins).
+double contact_tolerance(const Geometry& geometry);
+
 /// Finds footprints on the planes of a geometry's primitives. Holds a uniform
 /// grid of the primitives' bounds: one query visits the primitives near the
 /// primitive and near the ends of the chains it follows. A footprint that

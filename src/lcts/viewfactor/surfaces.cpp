@@ -1,6 +1,5 @@
 #include "lcts/viewfactor/surfaces.h"
 
-#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -47,8 +46,7 @@ SurfaceSet make_surfaces(const Scene& scene, SurfaceGrouping grouping) {
         detail::to_lower(std::filesystem::path(scene.source).extension().string()) ==
         ".ply";
     // What solids resting on a primitive cover is no part of its surface.
-    const double tolerance =
-        1e-6 * static_cast<double>(std::max(1e-30f, g.bounds().extent().maxCoeff()));
+    const double tolerance = contact_tolerance(g);
     FootprintFinder finder(g, tolerance);
     SurfaceSet set;
     std::map<std::string, std::uint32_t> surface_of;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "lcts/geometry/footprints.h"
 #include "lcts/geometry/twins.h"
 #include "lcts/util/timer.h"
 #include "lcts/viewfactor/polygon_form_factor.h"
@@ -228,7 +229,7 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
 
     // The two one-sided faces of a thin panel do not shadow each other.
     const std::vector<std::uint32_t> twins =
-        back_to_back_twins(geometry, 1e-6f * std::max(1e-30f, geometry.bounds().extent().maxCoeff()));
+        back_to_back_twins(geometry, static_cast<float>(contact_tolerance(geometry)));
     std::vector<Poly> pieces;
     pieces.reserve(np);
     for (const SurfacePiece& p : set.pieces) {
