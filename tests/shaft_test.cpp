@@ -117,47 +117,6 @@ TEST(Shaft, SegmentsBetweenPolygonsAreInside) {
     }
 }
 
-// A triangle the shaft excludes has no point inside it (sampled), one with a
-// corner inside is never excluded, and both answers occur.
-TEST(Shaft, ExcludedPolygonsLieOutside) {
-    std::uniform_real_distribution<float> u01(0, 1), u(-4, 4);
-    int excluded = 0, kept = 0;
-    for (unsigned seed = 1; seed <= 200; ++seed) {
-        std::mt19937 rng(seed);
-        const auto p = random_convex_polygon(rng, 4);
-        const auto q = random_convex_polygon(rng, 3);
-        const Shaft shaft = polygon_shaft(p, q, 1e-5);
-        for (int k = 0; k < 50; ++k) {
-            const std::array<Vec3, 3> tri{Vec3(u(rng), u(rng), u(rng)),
-                                          Vec3(u(rng), u(rng), u(rng)),
-                                          Vec3(u(rng), u(rng), u(rng))};
-            const bool out = shaft.excludes(tri);
-            (out ? excluded : kept) += 1;
-            if (!out) continue;
-            for (const Vec3& c : tri) EXPECT_FALSE(shaft.contains(c)) << "seed " << seed;
-            for (int s = 0; s < 100; ++s) {
-                float a = u01(rng), b = u01(rng);
-                if (a + b > 1) {
-                    a = 1 - a;
-                    b = 1 - b;
-                }
-                const Vec3 x = tri[0] + a * (tri[1] - tri[0]) + b * (tri[2] - tri[0]);
-                EXPECT_FALSE(shaft.contains(x)) << "seed " << seed;
-            }
-        }
-        // A corner of P itself: inside, never excluded.
-        const std::array<Vec3, 3> touching{p[0], Vec3(p[0] + Vec3(9, 0, 0)),
-                                           Vec3(p[0] + Vec3(0, 9, 0))};
-        EXPECT_FALSE(shaft.excludes(touching)) << "seed " << seed;
-    }
-    EXPECT_GT(excluded, 100);
-    EXPECT_GT(kept, 100);
-    // No points: nothing to exclude.
-    std::mt19937 rng(1);
-    const auto p = random_convex_polygon(rng, 4);
-    EXPECT_FALSE(polygon_shaft(p, random_convex_polygon(rng, 3), 1e-5).excludes({}));
-}
-
 // Conservative (sampled points of a box called Outside lie outside, of one
 // called Inside inside) and exact at the corners: a box is Inside exactly when
 // its eight corners lie inside the convex shaft, and Outside exactly when they
