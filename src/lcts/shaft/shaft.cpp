@@ -110,21 +110,6 @@ bool Shaft::contains(const Vec3& p) const {
     return true;
 }
 
-bool Shaft::excludes(std::span<const Vec3> points) const {
-    if (points.empty()) return false;
-    for (const Plane& pl : m_planes) {
-        bool beyond = true;
-        for (const Vec3& p : points) {
-            if (pl.distance(p.cast<double>()) <= 0.0) {
-                beyond = false;
-                break;
-            }
-        }
-        if (beyond) return true;
-    }
-    return false;
-}
-
 void polygon_shaft_into(std::span<const Vec3> p, std::span<const Vec3> q, double margin,
                         Shaft& out) {
     thread_local std::vector<Vec3d> pd, qd, all;

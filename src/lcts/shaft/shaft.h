@@ -58,10 +58,6 @@ class Shaft {
     ShaftSide classify(const Aabb& box) const;
     /// True if `p` is inside the (margin-enlarged) region.
     bool contains(const Vec3& p) const;
-    /// True when every point of `points` lies beyond one of the planes
-    /// (margin-enlarged): their convex hull, and so a polygon with these
-    /// vertices, misses the region. (classify tests the extent box.)
-    bool excludes(std::span<const Vec3> points) const;
 
   private:
     Aabb m_box;                   // extent box, enlarged by the margin

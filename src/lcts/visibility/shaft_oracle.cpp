@@ -1,7 +1,6 @@
 #include "lcts/visibility/shaft_oracle.h"
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -58,24 +57,6 @@ struct Scratch {
 Scratch& scratch() {
     thread_local Scratch s;
     return s;
-}
-
-// True when triangle, polygon or patch `prim` lies beyond one of `shaft`'s
-// planes (it lies in the convex hull of its corners); false for spheres and
-// cones.
-bool shaft_excludes(const Shaft& shaft, const Geometry& g, std::uint32_t prim) {
-    switch (g.type(prim)) {
-        case PrimType::Triangle: {
-            const Triangle& t = g.triangle(prim);
-            const std::array<Vec3, 3> corners{t.v0, Vec3(t.v0 + t.e1), Vec3(t.v0 + t.e2)};
-            return shaft.excludes(corners);
-        }
-        case PrimType::Sphere:
-        case PrimType::Cone:
-            return false;
-        default:
-            return shaft.excludes(g.polygon_vertices(prim));
-    }
 }
 
 // Kd cells a volume query's shaft walk may classify per segment before it
@@ -177,9 +158,6 @@ void ShaftOracle::sort_candidates(std::span<const Vec3> a, std::span<const Vec3>
     for (std::uint32_t p : s.gathered) {
         if (skip.contains(p)) continue;
         if (s.shaft.classify(g.bounds(p)) == ShaftSide::Outside) continue;
-        // A polygon whose box overlaps the shaft can still lie beyond one of
-        // its planes.
-        if (shaft_excludes(s.shaft, g, p)) continue;
         // A planar primitive whose plane has both ends on one side can be met
         // only at a segment's end point: a boundary candidate.
         Plane plane;
