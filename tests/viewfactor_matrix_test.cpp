@@ -305,6 +305,43 @@ f 12 11 10 9
     }
 }
 
+TEST(ViewFactorMatrix, PairsAtTheDepthLimitAreUnbiased) {
+    // The bottom square as 32 × 32 polygons under a small blocker, at depth
+    // limit 0: every piece pair is one query that is never split, and most see
+    // a few per cent of the top blocked, so their first segments often all
+    // agree. Their sum must still be the Monte Carlo value.
+    std::ostringstream text;
+    const int k = 32;
+    for (int y = 0; y <= k; ++y)
+        for (int x = 0; x <= k; ++x)
+            text << "v " << double(x) / k << ' ' << double(y) / k << " 0\n";
+    text << "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+            "v 0.44 0.44 0.5\nv 0.56 0.44 0.5\nv 0.56 0.56 0.5\nv 0.44 0.56 0.5\n";
+    const int top = (k + 1) * (k + 1) + 1;
+    text << "o bottom\n";
+    for (int y = 0; y < k; ++y)
+        for (int x = 0; x < k; ++x) {
+            const int v = y * (k + 1) + x + 1;
+            text << "f " << v << ' ' << v + 1 << ' ' << v + k + 2 << ' ' << v + k + 1
+                 << '\n';
+        }
+    text << "o top\nf " << top << ' ' << top + 3 << ' ' << top + 2 << ' ' << top + 1
+         << "\no blocker\nf " << top + 4 << ' ' << top + 5 << ' ' << top + 6 << ' '
+         << top + 7 << "\nf " << top + 7 << ' ' << top + 6 << ' ' << top + 5 << ' '
+         << top + 4 << '\n';
+    const lcts::Scene scene = obj(text.str());
+    const lcts::SurfaceSet set =
+        lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
+    const auto [ref, se] = monte_carlo(0.44, 0.56, 0.44, 0.56, 4'000'000, 29);
+    const lcts::ViewFactorMatrix m =
+        compute(scene, set, lcts::VisibilityMethod::Kd, 1e-4, 0);
+    const std::size_t b = index_of(m, "bottom"), t = index_of(m, "top");
+    const double estimate = m.bound[b * m.size() + t];
+    EXPECT_LT(m.f(b, t), 0.98 * lcts::test::parallel_rectangles(1, 1, 1));  // it matters
+    EXPECT_NEAR(m.f(b, t), ref, 4 * std::hypot(se, estimate))
+        << "reference " << ref << " ± " << se << ", estimate ± " << estimate;
+}
+
 // A lat-long tessellated sphere of radius r as OBJ object `name`, faces
 // facing outward (or inward), `rings` × 2·rings quads (triangles at the poles).
 void sphere_obj(std::ostringstream& s, int& base, const char* name, double r, int rings,

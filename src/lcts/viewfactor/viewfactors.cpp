@@ -107,7 +107,12 @@ class Refiner {
         VisibilityQuery q;
         q.receiver = {r.f, r.prim, r.twin};
         q.source = {s.f, s.prim, s.twin};
-        q.samples = m_params.rays;
+        // A pair at the depth limit is not split: it casts the most segments
+        // a query may have at once and is estimated from them. (Casting more
+        // only when the first ones agree, as above the limit, and keeping
+        // those, would bias it: an agreeing answer would be replaced by one
+        // that is sometimes partial, never by a more agreeing one.)
+        q.samples = depth >= m_params.max_depth ? 4 * m_params.rays : m_params.rays;
         q.seed = seed;
         q.parent = parent;
         q.want_state = depth < m_params.max_depth;
