@@ -227,6 +227,31 @@ TEST(Polygon, SubtractConvexSpecialCases) {
     sum = 0.0;
     for (const auto& p : subtract_convex_polygons({floor}, cuts, f.n, 1e-9)) sum += area(p, f.n);
     EXPECT_NEAR(sum, 12.0 - 2.0, 1e-9);
+    // A cut with a repeated corner (a clipped polygon's zero-length edge) cuts
+    // as the cut without it.
+    std::vector<Vec3d> repeated = square(1, 1, 2, 2);
+    repeated.insert(repeated.begin() + 2, repeated[2]);
+    EXPECT_EQ(subtract_convex_polygon(floor, repeated, f.n, 1e-9),
+              subtract_convex_polygon(floor, square(1, 1, 2, 2), f.n, 1e-9));
+    EXPECT_TRUE(subtract_convex_polygon(
+                    floor,
+                    [&] {
+                        std::vector<Vec3d> all = square(-1, -1, 5, 4);
+                        all.push_back(all.back());
+                        return all;
+                    }(),
+                    f.n, 1e-9)
+                    .empty());
+    // A cut off the floor's plane by rounding (the plane is axis-aligned, so
+    // the boxes of the two are flat and would miss each other) still cuts.
+    const auto flat = [](double y) {
+        return std::vector<Vec3d>{{0, y, 0}, {0, y, 3}, {4, y, 3}, {4, y, 0}};
+    };
+    const Vec3d up(0, 1, 0);
+    EXPECT_TRUE(subtract_convex_polygons(
+                    {flat(0.7388166785240173)},
+                    std::vector<std::vector<Vec3d>>{flat(0.7388166785240174)}, up, 1e-9)
+                    .empty());
 }
 
 }  // namespace

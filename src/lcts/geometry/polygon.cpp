@@ -255,12 +255,20 @@ void drop_flat_corners(std::vector<Vec3d>& loop, double tolerance) {
 }  // namespace
 
 std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> poly,
-                                                        std::span<const Vec3d> cut,
+                                                        std::span<const Vec3d> cut_loop,
                                                         const Vec3d& normal,
                                                         double tolerance) {
     const std::vector<Vec3d> whole(poly.begin(), poly.end());
-    const std::size_t m = cut.size();
+    // The cut's corners, each within `tolerance` of the one before it left out.
+    std::vector<Vec3d> corners;
+    for (const Vec3d& v : cut_loop)
+        if (corners.empty() || (v - corners.back()).norm() > tolerance)
+            corners.push_back(v);
+    while (corners.size() > 1 && (corners.front() - corners.back()).norm() <= tolerance)
+        corners.pop_back();
+    const std::size_t m = corners.size();
     if (m < 3) return {whole};
+    const std::span<const Vec3d> cut = corners;
     // In-plane inward normals of the cut's edges.
     std::vector<Vec3d> sides(m);
     for (std::size_t i = 0; i < m; ++i) {
@@ -345,7 +353,11 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
 
     std::vector<std::size_t> near;
     for (std::size_t c = 0; c < cuts.size(); ++c) {
-        const Eigen::AlignedBox3d cut_box = box_of(cuts[c]);
+        // Padded by the tolerance: a cut in the pieces' plane may lie off it by
+        // rounding, its box beside theirs along the plane's normal.
+        Eigen::AlignedBox3d cut_box = box_of(cuts[c]);
+        cut_box.min().array() -= tolerance;
+        cut_box.max().array() += tolerance;
         near.clear();
         for (int v = cell(cut_box.min()[axis_v], axis_v);
              v <= cell(cut_box.max()[axis_v], axis_v); ++v)
@@ -386,6 +398,20 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
     for (std::size_t id = 0; id != kNone; id = list[id].next)
         if (list[id].alive) out.push_back(std::move(list[id].loop));
     return out;
+}
+
+void clip_polygon_front(std::span<const Vec3d> poly, const Vec3d& n, const Vec3d& o,
+                        std::vector<Vec3d>& out) {
+    out.clear();
+    const std::size_t m = poly.size();
+    for (std::size_t i = 0; i < m; ++i) {
+        const Vec3d& p = poly[i];
+        const Vec3d& q = poly[(i + 1) % m];
+        const double dp = n.dot(p - o), dq = n.dot(q - o);
+        if (dp >= 0.0) out.push_back(p);
+        if ((dp > 0.0 && dq < 0.0) || (dp < 0.0 && dq > 0.0))
+            out.push_back(p + (dp / (dp - dq)) * (q - p));
+    }
 }
 
 }  // namespace lcts

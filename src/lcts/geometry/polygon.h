@@ -32,8 +32,9 @@ bool is_convex_polygon(std::span<const Vec3> verts, const Vec3d& normal,
 /// cut) is dropped. Pieces are convex, counter-clockwise about `normal`, do not
 /// overlap, and tile poly \ cut. Vertices within `tolerance` (length) of a
 /// line count as on it, and pieces narrower than `tolerance` are omitted; when
-/// poly ∩ cut is that thin, the result is `poly` itself. Degenerate `cut`
-/// (fewer than 3 vertices) removes nothing.
+/// poly ∩ cut is that thin, the result is `poly` itself. Corners of `cut`
+/// within `tolerance` of the one before are taken as one; a degenerate `cut`
+/// (fewer than 3 corners) removes nothing.
 std::vector<std::vector<Vec3d>> subtract_convex_polygon(std::span<const Vec3d> poly,
                                                         std::span<const Vec3d> cut,
                                                         const Vec3d& normal,
@@ -53,6 +54,12 @@ std::vector<std::vector<Vec3d>> subtract_convex_polygons(
 /// neighbours) are dropped. The pieces cover the same region.
 std::vector<std::vector<Vec3d>> merge_convex_pieces(
     std::vector<std::vector<Vec3d>> pieces, const Vec3d& normal, double tolerance);
+
+/// Writes to `out` (not aliasing `poly`) the part of polygon `poly` where
+/// n·(x − o) >= 0 (Sutherland–Hodgman): for a convex polygon, a convex polygon
+/// (fewer than three vertices when nothing is left).
+void clip_polygon_front(std::span<const Vec3d> poly, const Vec3d& n, const Vec3d& o,
+                        std::vector<Vec3d>& out);
 
 /// The vertex loop of a triangle, polygon or patch primitive (a triangle's
 /// corners as v0, v0 + e1, v0 + e2); empty for spheres and cones.

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <vector>
 
+#include "lcts/geometry/polygon.h"
+
 namespace lcts {
 namespace {
 
@@ -142,23 +144,6 @@ Vec3d centroid(std::span<const Vec3d> poly) {
     return c / static_cast<double>(poly.size());
 }
 
-// Keeps the part of `poly` with n·(x − o) >= 0 (Sutherland–Hodgman).
-std::vector<Vec3d> clip_front(std::span<const Vec3d> poly, const Vec3d& n,
-                              const Vec3d& o) {
-    std::vector<Vec3d> out;
-    const std::size_t m = poly.size();
-    out.reserve(m + 2);
-    for (std::size_t i = 0; i < m; ++i) {
-        const Vec3d& p = poly[i];
-        const Vec3d& q = poly[(i + 1) % m];
-        const double dp = n.dot(p - o), dq = n.dot(q - o);
-        if (dp >= 0.0) out.push_back(p);
-        if ((dp > 0.0 && dq < 0.0) || (dp < 0.0 && dq > 0.0))
-            out.push_back(p + (dp / (dp - dq)) * (q - p));
-    }
-    return out;
-}
-
 std::vector<Edge> edges_of(const std::vector<Vec3d>& poly, const Vec3d& center,
                            double scale) {
     std::vector<Edge> edges;
@@ -197,8 +182,10 @@ std::pair<std::vector<Vec3d>, std::vector<Vec3d>> exchanging_parts(
     if (a.size() < 3 || b.size() < 3) return {};
     const Vec3d na = newell_normal_d(a), nb = newell_normal_d(b);
     if (!(na.norm() > 0.0) || !(nb.norm() > 0.0)) return {};
-    return {clip_front(a, nb.normalized(), centroid(b)),
-            clip_front(b, na.normalized(), centroid(a))};
+    std::pair<std::vector<Vec3d>, std::vector<Vec3d>> parts;
+    clip_polygon_front(a, nb.normalized(), centroid(b), parts.first);
+    clip_polygon_front(b, na.normalized(), centroid(a), parts.second);
+    return parts;
 }
 
 double polygon_exchange_area(std::span<const Vec3d> a, std::span<const Vec3d> b,
