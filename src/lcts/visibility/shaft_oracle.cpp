@@ -72,8 +72,9 @@ ShaftOracle::ShaftOracle(const KdTree& tree, ShaftKind kind)
 
 ShaftCandidates ShaftOracle::candidates(const LinkPolygon& receiver,
                                         const LinkPolygon& source,
-                                        OracleCounters& counters) const {
-    collect(receiver, source, nullptr, counters);
+                                        OracleCounters& counters,
+                                        const OracleState* parent) const {
+    collect(receiver, source, dynamic_cast<const ShaftCandidates*>(parent), counters);
     return scratch().lists;
 }
 

@@ -56,9 +56,13 @@ class ShaftOracle final : public VisibilityOracle {
     /// The candidates as primitives: the blockers, then the boundary ones.
     std::optional<OracleDetail> describe(const OracleState* state) const override;
 
-    /// The candidate lists of a link (no parent), for tests and the viewer.
+    /// The candidate lists of a link, culled from `parent` when it is the
+    /// state a shaft oracle over the same tree returned for a link containing
+    /// this one (else gathered afresh): for tests, the viewer and the view
+    /// factors' shadows.
     ShaftCandidates candidates(const LinkPolygon& receiver, const LinkPolygon& source,
-                               OracleCounters& counters) const;
+                               OracleCounters& counters,
+                               const OracleState* parent = nullptr) const;
 
   private:
     // The link's candidate lists, into this thread's scratch lists.
