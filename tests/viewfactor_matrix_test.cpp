@@ -307,9 +307,10 @@ f 12 11 10 9
 
 TEST(ViewFactorMatrix, PairsAtTheDepthLimitAreUnbiased) {
     // The bottom square as 32 × 32 polygons under a small blocker, at depth
-    // limit 0: every piece pair is one query that is never split, and most see
-    // a few per cent of the top blocked, so their first segments often all
-    // agree. Their sum must still be the Monte Carlo value.
+    // limit 0: every piece pair is estimated once and never split, and most
+    // see a few per cent of the top blocked, so their first samples often all
+    // agree. Their sum must still be the Monte Carlo value, from exact shadows
+    // (with the kd-tree) and from segments (without).
     std::ostringstream text;
     const int k = 32;
     for (int y = 0; y <= k; ++y)
@@ -333,13 +334,23 @@ TEST(ViewFactorMatrix, PairsAtTheDepthLimitAreUnbiased) {
     const lcts::SurfaceSet set =
         lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
     const auto [ref, se] = monte_carlo(0.44, 0.56, 0.44, 0.56, 4'000'000, 29);
-    const lcts::ViewFactorMatrix m =
-        compute(scene, set, lcts::VisibilityMethod::Kd, 1e-4, 0);
-    const std::size_t b = index_of(m, "bottom"), t = index_of(m, "top");
-    const double estimate = m.bound[b * m.size() + t];
-    EXPECT_LT(m.f(b, t), 0.98 * lcts::test::parallel_rectangles(1, 1, 1));  // it matters
-    EXPECT_NEAR(m.f(b, t), ref, 4 * std::hypot(se, estimate))
-        << "reference " << ref << " ± " << se << ", estimate ± " << estimate;
+    lcts::ViewFactorParams params;
+    params.visibility = lcts::VisibilityMethod::Kd;
+    params.max_depth = 0;
+    const lcts::KdTree tree(scene.geometry, lcts::KdBuildParams::standard());
+    for (const lcts::KdTree* with : {&tree, static_cast<const lcts::KdTree*>(nullptr)}) {
+        const lcts::ViewFactorMatrix m =
+            lcts::compute_view_factors(set, scene.geometry, with, params);
+        const std::size_t b = index_of(m, "bottom"), t = index_of(m, "top");
+        const double estimate = m.bound[b * m.size() + t];
+        EXPECT_LT(m.f(b, t),
+                  0.98 * lcts::test::parallel_rectangles(1, 1, 1));  // it matters
+        EXPECT_NEAR(m.f(b, t), ref, 4 * std::hypot(se, estimate))
+            << (with ? "shadows" : "segments") << ": reference " << ref << " ± " << se
+            << ", estimate ± " << estimate;
+        // Exact shadows leave no ray to cast.
+        if (with) EXPECT_EQ(m.stats.rays, 0u);
+    }
 }
 
 // A lat-long tessellated sphere of radius r as OBJ object `name`, faces

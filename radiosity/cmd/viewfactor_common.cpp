@@ -25,7 +25,9 @@ void add_view_factor_options(CLI::App* sub, ViewFactorInput& in) {
                     "Target error of each F_ij from visibility (absolute; default 1e-4, "
                     "or the .vs3 file's eps)")
         ->check(CLI::PositiveNumber);
-    sub->add_option("--rays", in.rays, "Visibility segments per oracle query")
+    sub->add_option("--rays", in.rays,
+                    "Visibility segments per oracle query (and points per pair with "
+                    "exact shadows)")
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
     sub->add_option("--max-depth", in.max_depth,

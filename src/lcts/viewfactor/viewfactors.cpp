@@ -10,9 +10,13 @@
 #include <map>
 
 #include "lcts/geometry/footprints.h"
+#include "lcts/geometry/polygon.h"
 #include "lcts/geometry/twins.h"
+#include "lcts/shaft/shaft.h"
 #include "lcts/util/timer.h"
 #include "lcts/viewfactor/polygon_form_factor.h"
+#include "lcts/viewfactor/shadows.h"
+#include "lcts/visibility/shaft_oracle.h"
 
 namespace lcts {
 namespace {
@@ -94,31 +98,63 @@ struct Work {
     std::uint64_t leaves = 0;
 };
 
+// Blockers a pair at the depth limit may have for its shadows to be
+// integrated exactly, and pieces one point's shadows may make.
+constexpr std::size_t kMaxShadowBlockers = 4;
+constexpr int kMaxShadowPieces = 64;
+
+// The standard error of a sampled visibility `v` of exchange area `g`: the
+// segments counted as the effective sample size (Σw)²/Σw² of their weights
+// (the form-factor kernel, unbounded near a shared edge); an answer every
+// segment agrees on gets the error of the Laplace estimate (k + 1)/(n + 2).
+double sampled_error(const VisibilityQuery& q, double v, double g) {
+    const LinkSamples samples = link_samples(q);
+    double sw = 0.0, sw2 = 0.0;
+    for (const double w : samples.weight) {
+        sw += w;
+        sw2 += w * w;
+    }
+    const double n = sw2 > 0.0 ? std::max(1.0, sw * sw / sw2) : q.samples;
+    double var = v * (1.0 - v);
+    if (!(var > 0.0)) {
+        const double p = (v * n + 1.0) / (n + 2.0);
+        var = p * (1.0 - p);
+    }
+    return g * std::sqrt(var / n);
+}
+
 class Refiner {
   public:
-    Refiner(const VisibilityOracle& oracle, const ViewFactorParams& params)
-        : m_oracle(oracle), m_params(params) {}
+    // `loops`: the vertex loops of the convex planar primitives (empty for the
+    // others). `candidates`: lists the primitives that may block a pair (null:
+    // pairs at the depth limit are always sampled).
+    Refiner(const VisibilityOracle& oracle, const ViewFactorParams& params,
+            const std::vector<std::vector<Vec3d>>& loops, const ShaftOracle* candidates)
+        : m_oracle(oracle), m_params(params), m_loops(loops), m_candidates(candidates) {}
 
     // Adds the visible exchange area of receiver `r` ← source `s` (unoccluded
     // exchange area `g`) to `out`, refining while the bound exceeds `budget`.
     void refine(const Poly& r, const Poly& s, double g, double budget, int depth,
                 const OracleState* parent, std::uint64_t seed, PairResult& out,
                 Work& work) const {
+        // A pair at the depth limit is not split. Where what may block it is
+        // a few convex polygons, their shadows are integrated exactly from
+        // stratified points of its smaller piece; otherwise it casts four
+        // times the base segments at once. (Casting more only when the first
+        // ones agree, as above the limit, and keeping them, would bias it: an
+        // agreeing answer would be replaced by one that is sometimes partial,
+        // never by a more agreeing one.)
+        const bool at_limit = depth >= m_params.max_depth;
+        if (at_limit && estimate_from_shadows(r, s, g, parent, seed, out, work)) return;
         VisibilityQuery q;
         q.receiver = {r.f, r.prim, r.twin};
         q.source = {s.f, s.prim, s.twin};
-        // A pair at the depth limit is not split: it casts the most segments
-        // a query may have at once and is estimated from them. (Casting more
-        // only when the first ones agree, as above the limit, and keeping
-        // those, would bias it: an agreeing answer would be replaced by one
-        // that is sometimes partial, never by a more agreeing one.)
-        q.samples = depth >= m_params.max_depth ? 4 * m_params.rays : m_params.rays;
+        q.samples = at_limit ? 4 * m_params.rays : m_params.rays;
         q.seed = seed;
         q.parent = parent;
-        q.want_state = depth < m_params.max_depth;
+        q.want_state = !at_limit;
         VisibilityAnswer a;
         double v = 1.0, bound = 0.0;
-        bool partial = false;
         for (;;) {
             OracleCounters c;
             a = m_oracle.query(q, c);
@@ -129,39 +165,24 @@ class Refiner {
                 ++work.leaves;
                 return;
             }
-            double var = v * (1.0 - v);
-            partial = var > 0.0;
+            const bool partial = v * (1.0 - v) > 0.0;
             // An answer every segment agrees on is exact when the segments met
             // no other primitive on their way (tests against a primitive whose
             // plane the segments touch only at their ends, such as a wall
             // beside the piece or a neighbour on its own wall, do not count);
-            // when they did (something lies in the shaft) it gets the error of
-            // the Laplace estimate (k + 1)/(n + 2), and more segments are cast
-            // (up to 4 times the base count) before the pair is split.
+            // when they did (something lies in the shaft) more segments are
+            // cast (up to 4 times the base count) before the pair is split.
             if (!partial && c.intersections == c.end_plane_tests) {
                 out.visible += g * v;
                 ++work.leaves;
                 return;
             }
-            // Standard error of the sampled visibility, with the segments
-            // counted as the effective sample size (Σw)²/Σw² of their weights
-            // (the form-factor kernel, unbounded near a shared edge).
-            const LinkSamples samples = link_samples(q);
-            double sw = 0.0, sw2 = 0.0;
-            for (const double w : samples.weight) {
-                sw += w;
-                sw2 += w * w;
-            }
-            const double n = sw2 > 0.0 ? std::max(1.0, sw * sw / sw2) : q.samples;
-            if (!partial) {
-                const double p = (v * n + 1.0) / (n + 2.0);
-                var = p * (1.0 - p);
-            }
-            bound = g * std::sqrt(var / n);
-            if (partial || bound <= budget || q.samples >= 4 * m_params.rays) break;
+            bound = sampled_error(q, v, g);
+            if (at_limit || partial || bound <= budget || q.samples >= 4 * m_params.rays)
+                break;
             q.samples *= 4;
         }
-        if (depth >= m_params.max_depth) {
+        if (at_limit) {
             out.visible += g * v;
             out.variance += bound * bound;
             ++work.leaves;
@@ -203,8 +224,59 @@ class Refiner {
     }
 
   private:
+    // The leaf estimate from exact shadows (see refine); false, adding
+    // nothing, when the pair's blockers are not a few convex polygons.
+    bool estimate_from_shadows(const Poly& r, const Poly& s, double g,
+                               const OracleState* parent, std::uint64_t seed,
+                               PairResult& out, Work& work) const {
+        if (m_candidates == nullptr) return false;
+        std::vector<std::uint32_t> prims =
+            m_candidates
+                ->candidates({r.f, r.prim, r.twin}, {s.f, s.prim, s.twin}, work.counters,
+                             parent)
+                .blockers;
+        // In primitive order, whichever oracle culled the parent's list.
+        std::sort(prims.begin(), prims.end());
+        // Each blocker clipped to the pair's convex hull: only that can hide.
+        thread_local Shaft hull;
+        polygon_shaft_into(r.f, s.f, 0.0, hull);
+        std::vector<std::vector<Vec3d>> blockers;
+        std::vector<Vec3d> part, rest;
+        for (const std::uint32_t p : prims) {
+            if (p == r.prim || p == r.twin || p == s.prim || p == s.twin) continue;
+            if (m_loops[p].empty()) return false;
+            part = m_loops[p];
+            for (const Plane& plane : hull.planes()) {
+                clip_polygon_front(part, -plane.n, plane.d * plane.n, rest);
+                part.swap(rest);
+                if (part.size() < 3) break;
+            }
+            if (part.size() < 3) continue;
+            if (blockers.size() == kMaxShadowBlockers) return false;
+            blockers.push_back(part);
+        }
+        double hidden = 0.0, error = 0.0;
+        if (!blockers.empty()) {
+            const Poly& a = r.area <= s.area ? r : s;
+            const Poly& b = r.area <= s.area ? s : r;
+            std::uint64_t st = seed ^ 0x5bd1e995u;
+            const std::optional<HiddenExchange> h =
+                hidden_exchange(a.d, a.f, b.d, g, blockers, m_params.rays, splitmix64(st),
+                                kMaxShadowPieces);
+            if (!h) return false;
+            hidden = h->hidden;
+            error = h->error;
+        }
+        out.visible += g - hidden;
+        out.variance += error * error;
+        ++work.leaves;
+        return true;
+    }
+
     const VisibilityOracle& m_oracle;
     const ViewFactorParams& m_params;
+    const std::vector<std::vector<Vec3d>>& m_loops;
+    const ShaftOracle* m_candidates;
 };
 
 }  // namespace
@@ -264,7 +336,19 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
     // Pass 2: visibility, refined per piece pair within its share of the budget.
     const std::unique_ptr<VisibilityOracle> oracle =
         make_visibility_oracle(params.visibility, geometry, tree);
-    const Refiner refiner(*oracle, params);
+    std::vector<std::vector<Vec3d>> loops(geometry.size());
+    for (std::uint32_t p = 0; p < geometry.size(); ++p) {
+        const PrimType t = geometry.type(p);
+        if (t == PrimType::Sphere || t == PrimType::Cone ||
+            !is_convex_primitive(geometry, p))
+            continue;
+        for (const Vec3& v : vertex_loop(geometry, p))
+            loops[p].push_back(v.cast<double>());
+    }
+    std::unique_ptr<ShaftOracle> candidates;
+    if (tree != nullptr)
+        candidates = std::make_unique<ShaftOracle>(*tree, ShaftKind::Polygon);
+    const Refiner refiner(*oracle, params, loops, candidates.get());
     std::vector<std::vector<PairResult>> results(np);
     std::vector<Work> work(np);
     // Rows per rank: largest estimated cost first, each to the least loaded.

@@ -40,7 +40,8 @@ struct ViewFactorParams {
     VisibilityMethod visibility = VisibilityMethod::Shaft;
     /// Target error bound on each F_ij (absolute) of the visibility term.
     double eps = 1e-4;
-    int rays = 16;       ///< sample segments per oracle query, >= 1
+    int rays = 16;  ///< sample segments per oracle query (and points per exact-shadow
+                    ///< pair), >= 1
     int max_depth = 10;  ///< binary subdivisions of one piece pair, >= 0
 };
 
@@ -107,9 +108,13 @@ class RowExchange {
 /// larger piece, across its longest extent), the halves' exact G recomputed,
 /// and so on until the errors fit or max_depth is reached (counted in
 /// stats.pairs_above_eps); accepted leaves are estimated again from fresh
-/// segments. Blockers no segment comes near can be missed, as with any
-/// sampled visibility. Deterministic for a given input and parameters,
-/// whatever the thread count.
+/// segments. A pair at max_depth whose possible blockers (the polygon shaft's
+/// candidates, clipped to the pair's convex hull; needs `tree`) are at most
+/// four convex polygons is estimated from their exact shadows instead
+/// (hidden_exchange, `rays` points of its smaller piece; none in the hull:
+/// exact); otherwise from 4 × `rays` segments. Blockers no sample comes near
+/// can be missed, as with any sampled visibility. Deterministic for a given
+/// input and parameters, whatever the thread count.
 /// With `ranks` (not null), the work is shared as described at RowExchange
 /// and every rank returns the whole matrix.
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,
