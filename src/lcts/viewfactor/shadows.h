@@ -31,8 +31,9 @@ std::vector<Vec3d> shadow_on(const Vec3d& x, std::span<const Vec3d> source,
 /// The form factor from a differential area at `x` (unit normal `nx`) to the
 /// part of `source` (unit normal `ns`, facing x and wholly in front of it)
 /// hidden by any of `blockers` (convex polygons): the form factor of the union
-/// of their shadows, by inclusion and exclusion over the shadows that overlap.
-/// nullopt when that takes more than `max_terms` polygons.
+/// of their shadows, cut into disjoint convex pieces (each shadow, largest
+/// first, less the ones before it that it overlaps). nullopt when that takes
+/// more than `max_terms` pieces.
 std::optional<double> hidden_form_factor(const Vec3d& x, const Vec3d& nx,
                                          std::span<const Vec3d> source, const Vec3d& ns,
                                          std::span<const std::vector<Vec3d>> blockers,
