@@ -14,7 +14,7 @@ namespace {
 
 double largest_extent(std::span<const Vec3d> poly) {
     double size = 0.0;
-    for (const Vec3d& p : poly) size = std::max(size, (p - poly[0]).norm());
+    for (const Vec3d& p : poly) size = std::max(size, (p - poly.front()).norm());
     return size;
 }
 
@@ -23,8 +23,9 @@ void shadow_into(const Vec3d& x, std::span<const Vec3d> source, const Vec3d& ns,
                  double size, std::span<const Vec3d> blocker, std::vector<Vec3d>& out,
                  std::vector<Vec3d>& tmp) {
     out.clear();
+    if (source.size() < 3) return;
     const double hx = ns.dot(x - source[0]);
-    if (!(hx > 0.0) || source.size() < 3) return;
+    if (!(hx > 0.0)) return;
     // The pyramid: in front of the source's plane, inside the planes through
     // x and each source edge.
     clip_polygon_front(blocker, ns, source[0], out);
