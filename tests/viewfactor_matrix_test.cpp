@@ -310,7 +310,8 @@ TEST(ViewFactorMatrix, PairsAtTheDepthLimitAreUnbiased) {
     // limit 0: every piece pair is estimated once and never split, and most
     // see a few per cent of the top blocked, so their first samples often all
     // agree. Their sum must still be the Monte Carlo value, from exact shadows
-    // (with the kd-tree) and from segments (without).
+    // (with the kd-tree; the kernel varies over each piece-to-top pair) and
+    // from segments (without).
     std::ostringstream text;
     const int k = 32;
     for (int y = 0; y <= k; ++y)
@@ -348,8 +349,6 @@ TEST(ViewFactorMatrix, PairsAtTheDepthLimitAreUnbiased) {
         EXPECT_NEAR(m.f(b, t), ref, 4 * std::hypot(se, estimate))
             << (with ? "shadows" : "segments") << ": reference " << ref << " ± " << se
             << ", estimate ± " << estimate;
-        // Exact shadows leave no ray to cast.
-        if (with) EXPECT_EQ(m.stats.rays, 0u);
     }
 }
 

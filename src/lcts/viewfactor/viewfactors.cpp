@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include "lcts/geometry/footprints.h"
 #include "lcts/geometry/polygon.h"
@@ -102,6 +103,27 @@ struct Work {
 // integrated exactly, and pieces one point's shadows may make.
 constexpr std::size_t kMaxShadowBlockers = 4;
 constexpr int kMaxShadowPieces = 64;
+// A pair whose form-factor kernel varies by more than this over it (the
+// point-to-point value at the centroids against the exact G): its segments'
+// weights are unequal, so few of them carry its estimate.
+constexpr double kKernelVariation = 0.02;
+
+// True when the kernel's value between the centroids of `r` and `s`, times
+// their areas, differs from their exact exchange area `g` by more than
+// kKernelVariation of it.
+bool kernel_varies(const Poly& r, const Poly& s, double g) {
+    Vec3d cr = Vec3d::Zero(), cs = Vec3d::Zero();
+    for (const Vec3d& v : r.d) cr += v;
+    for (const Vec3d& v : s.d) cs += v;
+    const Vec3d d =
+        cs / static_cast<double>(s.d.size()) - cr / static_cast<double>(r.d.size());
+    const double d2 = d.squaredNorm();
+    const Vec3d nr = newell_normal_d(r.d).normalized(),
+                ns = newell_normal_d(s.d).normalized();
+    const double centroids = r.area * s.area * std::max(0.0, nr.dot(d)) *
+                             std::max(0.0, -ns.dot(d)) / (std::numbers::pi * d2 * d2);
+    return !(std::abs(centroids - g) <= kKernelVariation * g);
+}
 
 // The standard error of a sampled visibility `v` of exchange area `g`: the
 // segments counted as the effective sample size (Σw)²/Σw² of their weights
@@ -137,15 +159,17 @@ class Refiner {
     void refine(const Poly& r, const Poly& s, double g, double budget, int depth,
                 const OracleState* parent, std::uint64_t seed, PairResult& out,
                 Work& work) const {
-        // A pair at the depth limit is not split. Where what may block it is
-        // a few convex polygons, their shadows are integrated exactly from
-        // stratified points of its smaller piece; otherwise it casts four
-        // times the base segments at once. (Casting more only when the first
-        // ones agree, as above the limit, and keeping them, would bias it: an
-        // agreeing answer would be replaced by one that is sometimes partial,
-        // never by a more agreeing one.)
+        // A pair at the depth limit is not split. Where the kernel varies over
+        // it and what may block it is a few convex polygons, their shadows
+        // are integrated exactly from stratified points of its smaller piece;
+        // otherwise it casts four times the base segments at once. (Casting
+        // more only when the first ones agree, as above the limit, and keeping
+        // them, would bias it: an agreeing answer would be replaced by one
+        // that is sometimes partial, never by a more agreeing one.)
         const bool at_limit = depth >= m_params.max_depth;
-        if (at_limit && estimate_from_shadows(r, s, g, parent, seed, out, work)) return;
+        if (at_limit && kernel_varies(r, s, g) &&
+            estimate_from_shadows(r, s, g, parent, seed, out, work))
+            return;
         VisibilityQuery q;
         q.receiver = {r.f, r.prim, r.twin};
         q.source = {s.f, s.prim, s.twin};

@@ -108,11 +108,13 @@ class RowExchange {
 /// larger piece, across its longest extent), the halves' exact G recomputed,
 /// and so on until the errors fit or max_depth is reached (counted in
 /// stats.pairs_above_eps); accepted leaves are estimated again from fresh
-/// segments. A pair at max_depth whose possible blockers (the polygon shaft's
-/// candidates, clipped to the pair's convex hull; needs `tree`) are at most
-/// four convex polygons is estimated from their exact shadows instead
-/// (hidden_exchange, `rays` points of its smaller piece; none in the hull:
-/// exact); otherwise from 4 × `rays` segments. Blockers no sample comes near
+/// segments. A pair at max_depth over which the kernel varies (its value
+/// between the centroids, times the areas, off G by more than 2 %) and whose
+/// possible blockers (the polygon shaft's candidates, clipped to the pair's
+/// convex hull; needs `tree`) are at most four convex polygons is estimated
+/// from their exact shadows instead (hidden_exchange, `rays` points of its
+/// smaller piece; none in the hull: exact); other pairs at max_depth from
+/// 4 × `rays` segments. Blockers no sample comes near
 /// can be missed, as with any sampled visibility. Deterministic for a given
 /// input and parameters, whatever the thread count.
 /// With `ranks` (not null), the work is shared as described at RowExchange
