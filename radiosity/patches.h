@@ -30,8 +30,8 @@ struct InputPatch {
 /// triangles and convex quads are kept; convex n-gons (n > 4) become a strip of
 /// quads (plus a triangle for odd n) paired from both ends of the vertex loop;
 /// concave polygons are ear-clipped into triangles. The footprints of solids
-/// resting on a primitive (lcts::FootprintFinder::open_pieces, tolerance 1e-6 ×
-/// the scene's extent) are cut out first: the convex pieces left around them
+/// resting on a primitive (lcts::FootprintFinder::open_pieces, tolerance
+/// lcts::contact_tolerance) are cut out first: the convex pieces left around them
 /// become patches the same way, and the covered part makes none. Spheres and
 /// cones make no patches (they only occlude). Zero-area pieces are dropped. A
 /// piece of a two-sided material (lcts::Material::two_sided) is followed by its

@@ -266,8 +266,7 @@ class Refiner {
         polygon_shaft_into(r.f, s.f, 0.0, hull);
         std::vector<std::vector<Vec3d>> blockers;
         std::vector<Vec3d> part, rest;
-        for (const std::uint32_t p : prims) {
-            if (p == r.prim || p == r.twin || p == s.prim || p == s.twin) continue;
+        for (const std::uint32_t p : prims) {  // the pair's own are not among them
             if (m_loops[p].empty()) return false;
             part = m_loops[p];
             for (const Plane& plane : hull.planes()) {
