@@ -44,14 +44,14 @@ void add_supporting_plane(const Vec3d& a, const Vec3d& b, const Vec3d& c,
     if (len <= 1e-6 * tol * tol) return;  // collinear
     n /= len;
     double d = n.dot(a);
-    int above = 0, below = 0;
+    bool above = false, below = false;
     for (const Vec3d& p : pts) {
         const double s = n.dot(p) - d;
-        above += s > tol;
-        below += s < -tol;
+        above = above || s > tol;
+        below = below || s < -tol;
+        if (above && below) return;
     }
-    if (above > 0 && below > 0) return;
-    if (above > 0) {
+    if (above) {
         n = -n;
         d = -d;
     }
