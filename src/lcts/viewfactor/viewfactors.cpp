@@ -125,18 +125,13 @@ bool kernel_varies(const Poly& r, const Poly& s, double g) {
     return !(std::abs(centroids - g) <= kKernelVariation * g);
 }
 
-// The standard error of a sampled visibility `v` of exchange area `g`: the
+// The standard error of a sampled visibility `a` of exchange area `g`: the
 // segments counted as the effective sample size (Σw)²/Σw² of their weights
 // (the form-factor kernel, unbounded near a shared edge); an answer every
 // segment agrees on gets the error of the Laplace estimate (k + 1)/(n + 2).
-double sampled_error(const VisibilityQuery& q, double v, double g) {
-    const LinkSamples samples = link_samples(q);
-    double sw = 0.0, sw2 = 0.0;
-    for (const double w : samples.weight) {
-        sw += w;
-        sw2 += w * w;
-    }
-    const double n = sw2 > 0.0 ? std::max(1.0, sw * sw / sw2) : q.samples;
+double sampled_error(const VisibilityAnswer& a, double g) {
+    const double v = a.visibility;
+    const double n = std::max(1.0, a.effective_samples);
     double var = v * (1.0 - v);
     if (!(var > 0.0)) {
         const double p = (v * n + 1.0) / (n + 2.0);
@@ -201,7 +196,7 @@ class Refiner {
                 ++work.leaves;
                 return;
             }
-            bound = sampled_error(q, v, g);
+            bound = sampled_error(a, g);
             if (at_limit || partial || bound <= budget || q.samples >= 4 * m_params.rays)
                 break;
             q.samples *= 4;

@@ -17,7 +17,7 @@ VisibilityAnswer EmbreeOracle::query(const VisibilityQuery& q,
     m_scene->occluded(s.segments, s.blocked, EmbreePath::Packet16, /*coherent=*/true,
                       std::span<const IgnorePrims>(&ignore, 1));
     counters.rays += s.segments.size();
-    return {visibility_from_samples(q, s.weight, s.blocked), nullptr};
+    return visibility_from_samples(q, s.weight, s.blocked);
 }
 
 void EmbreeOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,

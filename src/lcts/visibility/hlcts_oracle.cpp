@@ -87,7 +87,9 @@ VisibilityAnswer HlctsOracle::query(const VisibilityQuery& q,
     }
     const LinkSamples s = link_samples(q);
     cast_from_cut(state->cut, s.segments, std::span(&ignore, 1), s.blocked, counters);
-    answer.visibility = visibility_from_samples(q, s.weight, s.blocked);
+    const VisibilityAnswer sampled = visibility_from_samples(q, s.weight, s.blocked);
+    answer.visibility = sampled.visibility;
+    answer.effective_samples = sampled.effective_samples;
     return answer;
 }
 

@@ -22,12 +22,10 @@ VisibilityAnswer KdOracle::query(const VisibilityQuery& q,
         ++counters.links_without_rays;
         return {};
     }
-    return {cast_link_segments(
-                q, counters,
-                [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
-                    return occluded(ray, ignore, tc);
-                }),
-            nullptr};
+    return cast_link_segments(
+        q, counters, [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+            return occluded(ray, ignore, tc);
+        });
 }
 
 void KdOracle::query_volumes(const VolumeQuery& q, std::span<std::uint8_t> blocked,

@@ -189,11 +189,20 @@ float weighted_visibility(std::span<const double> weight,
     return static_cast<float>(unblocked) / static_cast<float>(weight.size());
 }
 
-float visibility_from_samples(const VisibilityQuery& q, std::span<const double> weight,
-                              std::span<const std::uint8_t> blocked) {
+VisibilityAnswer visibility_from_samples(const VisibilityQuery& q,
+                                         std::span<const double> weight,
+                                         std::span<const std::uint8_t> blocked) {
     if (!q.blocked_out.empty())
         std::copy(blocked.begin(), blocked.end(), q.blocked_out.begin());
-    return weighted_visibility(weight, blocked);
+    double sw = 0.0, sw2 = 0.0;
+    for (const double w : weight) {
+        sw += w;
+        sw2 += w * w;
+    }
+    VisibilityAnswer a;
+    a.visibility = weighted_visibility(weight, blocked);
+    a.effective_samples = sw2 > 0.0 ? sw * sw / sw2 : static_cast<double>(weight.size());
+    return a;
 }
 
 IgnorePrims ignored_by_all(const VolumeQuery& q) {

@@ -92,6 +92,9 @@ struct VisibilityQuery {
 /// keeps none).
 struct VisibilityAnswer {
     float visibility = 1.0f;
+    /// The segments' effective number (Σw)²/Σw² of their weights (all of
+    /// them when every weight is 0); 0 when decided without segments.
+    double effective_samples = 0.0;
     OracleStatePtr state;
 };
 
@@ -255,11 +258,13 @@ void segment_weights(const LinkPolygon& receiver, const LinkPolygon& source,
 float weighted_visibility(std::span<const double> weight,
                           std::span<const std::uint8_t> blocked);
 
-/// The visibility of a link whose segments were cast: weighted_visibility of
-/// the samples' flags, which are also copied to q.blocked_out when it is set.
-/// What every backend's ray path ends with.
-float visibility_from_samples(const VisibilityQuery& q, std::span<const double> weight,
-                              std::span<const std::uint8_t> blocked);
+/// The answer for a link whose segments were cast (no state): the
+/// weighted_visibility of the samples' flags, which are also copied to
+/// q.blocked_out when it is set, and the weights' effective number. What every
+/// backend's ray path ends with.
+VisibilityAnswer visibility_from_samples(const VisibilityQuery& q,
+                                         std::span<const double> weight,
+                                         std::span<const std::uint8_t> blocked);
 
 /// A link's sample segments with their weights, in per-thread buffers that
 /// live until the thread's next call: link_segments and segment_weights for
@@ -278,10 +283,11 @@ inline IgnorePrims ignored_primitives(const VisibilityQuery& q) {
 
 /// Casts the query's sample segments, one `occluded(ray, ignore, counters)`
 /// call each (`ignore`: ignored_primitives), and returns their
-/// weighted_visibility; adds the rays, traversal steps and intersection tests
-/// to `counters`. The shared loop of the backends that trace every segment.
+/// visibility_from_samples; adds the rays, traversal steps and intersection
+/// tests to `counters`. The shared loop of the backends that trace every
+/// segment.
 template <class Occluded>
-float cast_link_segments(const VisibilityQuery& q, OracleCounters& counters,
+VisibilityAnswer cast_link_segments(const VisibilityQuery& q, OracleCounters& counters,
                          Occluded&& occluded) {
     const LinkSamples s = link_samples(q);
     const IgnorePrims ignore = ignored_primitives(q);

@@ -364,7 +364,10 @@ VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
     }
     const LinkSamples samples = link_samples(q);
     test_segments(samples.segments, {}, samples.blocked, counters);
-    answer.visibility = visibility_from_samples(q, samples.weight, samples.blocked);
+    const VisibilityAnswer sampled =
+        visibility_from_samples(q, samples.weight, samples.blocked);
+    answer.visibility = sampled.visibility;
+    answer.effective_samples = sampled.effective_samples;
     return answer;
 }
 
