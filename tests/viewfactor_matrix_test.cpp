@@ -386,6 +386,40 @@ void sphere_obj(std::ostringstream& s, int& base, const char* name, double r, in
     base += (rings + 1) * segs;
 }
 
+TEST(ViewFactorMatrix, ABlockerOutsideThePairsHullCostsNoRays) {
+    // Bottom and top unit squares one apart, and a triangle beside them whose
+    // box reaches into the cube between them though the triangle does not:
+    // a shaft candidate, but it hides nothing, so every pair is exact.
+    const std::string text = R"(v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+v 0.9 -0.5 0.5
+v 1.5 0.1 0.5
+v 1.5 -0.5 0.5
+o bottom
+f 1 2 3 4
+o top
+f 5 8 7 6
+o fin
+f 9 10 11
+)";
+    const lcts::Scene scene = obj(text);
+    const lcts::SurfaceSet set =
+        lcts::make_surfaces(scene, lcts::SurfaceGrouping::Object);
+    for (auto method : {lcts::VisibilityMethod::Shaft, lcts::VisibilityMethod::Kd}) {
+        const lcts::ViewFactorMatrix m = compute(scene, set, method);
+        EXPECT_EQ(m.stats.rays, 0u) << lcts::method_name(method);
+        const std::size_t b = index_of(m, "bottom"), t = index_of(m, "top");
+        EXPECT_NEAR(m.f(b, t), lcts::test::parallel_rectangles(1, 1, 1), 1e-12);
+        EXPECT_EQ(m.bound[b * m.size() + t], 0.0);
+    }
+}
+
 TEST(ViewFactorMatrix, SphereInsideASphere) {
     std::ostringstream s;
     int base = 0;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <numbers>
 
@@ -152,18 +153,38 @@ class Refiner {
     // Adds the visible exchange area of receiver `r` ← source `s` (unoccluded
     // exchange area `g`) to `out`, refining while the bound exceeds `budget`.
     void refine(const Poly& r, const Poly& s, double g, double budget, int depth,
-                const OracleState* parent, std::uint64_t seed, PairResult& out,
-                Work& work) const {
-        // A pair at the depth limit is not split. Where the kernel varies over
-        // it and what may block it is a few convex polygons, their shadows
-        // are integrated exactly from stratified points of its smaller piece;
-        // otherwise it casts four times the base segments at once. (Casting
-        // more only when the first ones agree, as above the limit, and keeping
-        // them, would bias it: an agreeing answer would be replaced by one
-        // that is sometimes partial, never by a more agreeing one.)
+                const ShaftCandidates* parent_candidates, const OracleState* parent,
+                std::uint64_t seed, PairResult& out, Work& work) const {
+        // A pair none of whose possible blockers reaches into its convex hull
+        // is visible. A pair at the depth limit is not split. Where the kernel
+        // varies over it and what may block it is a few convex polygons,
+        // their shadows are integrated exactly from stratified points of its
+        // smaller piece; otherwise it casts four times the base segments at
+        // once. (Casting more only when the first ones agree, as above the
+        // limit, and keeping them, would bias it: an agreeing answer would be
+        // replaced by one that is sometimes partial, never by a more agreeing
+        // one.)
         const bool at_limit = depth >= m_params.max_depth;
-        if (at_limit && kernel_varies(r, s, g) &&
-            estimate_from_shadows(r, s, g, parent, seed, out, work))
+        const bool shadows = at_limit && kernel_varies(r, s, g);
+        ShaftCandidates candidates;
+        // One list of blockers per level of the recursion, kept for reuse (a
+        // deque keeps the upper levels' lists in place as it grows).
+        thread_local std::deque<std::vector<std::vector<Vec3d>>> per_level;
+        const auto level = static_cast<std::size_t>(depth);
+        if (per_level.size() <= level) per_level.resize(level + 1);
+        std::vector<std::vector<Vec3d>>& blockers = per_level[level];
+        // The shadows need every blocker; the test for none, the first.
+        const bool known =
+            m_candidates != nullptr &&
+            hull_blockers(r, s, parent_candidates, shadows ? kMaxShadowBlockers + 1 : 1,
+                          candidates, blockers, work);
+        if (known && blockers.empty()) {
+            out.visible += g;
+            ++work.leaves;
+            return;
+        }
+        if (shadows && known && blockers.size() <= kMaxShadowBlockers &&
+            estimate_from_shadows(r, s, g, blockers, seed, out, work))
             return;
         VisibilityQuery q;
         q.receiver = {r.f, r.prim, r.twin};
@@ -222,8 +243,9 @@ class Refiner {
             ++work.leaves;
             return;
         }
-        // Split the larger polygon; the halves' errors add in quadrature.
-        const double child_budget = budget * std::sqrt(0.5);
+        // Split the larger polygon; the halves' errors add in quadrature. The
+        // first half may use half the squared budget, the second what the
+        // first left (at least half): a half found visible leaves it all.
         std::uint64_t st = seed;
         const bool split_receiver = r.area >= s.area;
         const auto [half0, half1] = split(split_receiver ? r : s);
@@ -232,61 +254,90 @@ class Refiner {
         const double g0 = split_receiver ? polygon_exchange_area(half0.d, s.d)
                                          : polygon_exchange_area(r.d, half0.d);
         const std::array<double, 2> gh{g0, g - g0 > 1e-12 * g ? g - g0 : 0.0};
+        const double squared = budget * budget, start = out.variance;
         for (int k = 0; k < 2; ++k) {
             const Poly& half = k == 0 ? half0 : half1;
             const Poly& hr = split_receiver ? half : r;
             const Poly& hs = split_receiver ? s : half;
+            const double used = out.variance - start;
+            const double half_budget =
+                std::sqrt(k == 0 ? 0.5 * squared : std::max(squared - used, 0.5 * squared));
             if (gh[k] > 0.0)
-                refine(hr, hs, gh[k], child_budget, depth + 1, a.state.get(),
+                refine(hr, hs, gh[k], half_budget, depth + 1,
+                       m_candidates != nullptr ? &candidates : nullptr, a.state.get(),
                        splitmix64(st), out, work);
         }
     }
 
   private:
-    // The leaf estimate from exact shadows (see refine); false, adding
-    // nothing, when the pair's blockers are not a few convex polygons.
-    bool estimate_from_shadows(const Poly& r, const Poly& s, double g,
-                               const OracleState* parent, std::uint64_t seed,
-                               PairResult& out, Work& work) const {
-        if (m_candidates == nullptr) return false;
-        std::vector<std::uint32_t> prims =
-            m_candidates
-                ->candidates({r.f, r.prim, r.twin}, {s.f, s.prim, s.twin}, work.counters,
-                             parent)
-                .blockers;
-        // In primitive order, whichever oracle culled the parent's list.
-        std::sort(prims.begin(), prims.end());
-        // Each blocker clipped to the pair's convex hull: only that can hide.
+    // The pair's possible blockers, exactly: its shaft candidates (culled
+    // from `parent`'s), written to `candidates`, each clipped to the pair's
+    // convex hull, written to `blockers` (those of positive area, the first
+    // `enough` of them). False when a candidate met before is not a convex
+    // polygon (a sphere, a cone, a concave polygon), whose part in the hull is
+    // not computed.
+    bool hull_blockers(const Poly& r, const Poly& s, const ShaftCandidates* parent,
+                       std::size_t enough, ShaftCandidates& candidates,
+                       std::vector<std::vector<Vec3d>>& blockers, Work& work) const {
         thread_local Shaft hull;
-        polygon_shaft_into(r.f, s.f, 0.0, hull);
-        std::vector<std::vector<Vec3d>> blockers;
-        std::vector<Vec3d> part, rest;
-        for (const std::uint32_t p : prims) {  // the pair's own are not among them
-            if (m_loops[p].empty()) return false;
-            part = m_loops[p];
+        candidates = m_candidates->candidates({r.f, r.prim, r.twin}, {s.f, s.prim, s.twin},
+                                              work.counters, parent, &hull);
+        // In primitive order, whichever oracle culled the parent's list.
+        std::sort(candidates.blockers.begin(), candidates.blockers.end());
+        std::size_t count = 0;
+        thread_local std::vector<Vec3d> rest;
+        thread_local std::vector<const Plane*> crossed;
+        for (const std::uint32_t p : candidates.blockers) {  // not the pair's own
+            const std::vector<Vec3d>& loop = m_loops[p];
+            if (loop.empty()) return false;
+            // The hull's planes the loop crosses; none if it lies beyond one
+            // (the shaft's planes less its rounding margin: the hull itself).
+            crossed.clear();
+            bool beyond = false;
             for (const Plane& plane : hull.planes()) {
-                clip_polygon_front(part, -plane.n, plane.d * plane.n, rest);
+                bool in = false, out = false;
+                for (const Vec3d& v : loop) {
+                    const double d = plane.distance(v) + hull.margin();
+                    in = in || d < 0.0;
+                    out = out || d > 0.0;
+                }
+                if (!in) {
+                    beyond = true;
+                    break;
+                }
+                if (out) crossed.push_back(&plane);
+            }
+            if (beyond) continue;
+            if (blockers.size() <= count) blockers.emplace_back();
+            std::vector<Vec3d>& part = blockers[count];
+            part = loop;
+            for (const Plane* plane : crossed) {
+                clip_polygon_front(part, -plane->n, (plane->d - hull.margin()) * plane->n,
+                                   rest);
                 part.swap(rest);
                 if (part.size() < 3) break;
             }
-            if (part.size() < 3) continue;
-            if (blockers.size() == kMaxShadowBlockers) return false;
-            blockers.push_back(part);
+            if (part.size() >= 3 && newell_normal_d(part).squaredNorm() > 0.0 &&
+                ++count == enough)
+                break;
         }
-        double hidden = 0.0, error = 0.0;
-        if (!blockers.empty()) {
-            const Poly& a = r.area <= s.area ? r : s;
-            const Poly& b = r.area <= s.area ? s : r;
-            std::uint64_t st = seed ^ 0x5bd1e995u;
-            const std::optional<HiddenExchange> h =
-                hidden_exchange(a.d, a.f, b.d, g, blockers, m_params.rays, splitmix64(st),
-                                kMaxShadowPieces);
-            if (!h) return false;
-            hidden = h->hidden;
-            error = h->error;
-        }
-        out.visible += g - hidden;
-        out.variance += error * error;
+        blockers.resize(count);
+        return true;
+    }
+
+    // The leaf estimate from the exact shadows of `blockers` (see refine);
+    // false, adding nothing, when one point's shadows take too many pieces.
+    bool estimate_from_shadows(const Poly& r, const Poly& s, double g,
+                               std::span<const std::vector<Vec3d>> blockers,
+                               std::uint64_t seed, PairResult& out, Work& work) const {
+        const Poly& a = r.area <= s.area ? r : s;
+        const Poly& b = r.area <= s.area ? s : r;
+        std::uint64_t st = seed ^ 0x5bd1e995u;
+        const std::optional<HiddenExchange> h = hidden_exchange(
+            a.d, a.f, b.d, g, blockers, m_params.rays, splitmix64(st), kMaxShadowPieces);
+        if (!h) return false;
+        out.visible += g - h->hidden;
+        out.variance += h->error * h->error;
         ++work.leaves;
         return true;
     }
@@ -408,7 +459,7 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
                     refiner.refine(
                         make_poly(std::move(front_p), pieces[p].prim, pieces[p].twin),
                         make_poly(std::move(front_q), pieces[q].prim, pieces[q].twin), g,
-                        budget, 0, nullptr, splitmix64(seed), r, work[p]);
+                        budget, 0, nullptr, nullptr, splitmix64(seed), r, work[p]);
                     results[p].push_back(r);
                 }
             }

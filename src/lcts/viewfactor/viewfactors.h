@@ -96,7 +96,10 @@ class RowExchange {
 /// its own, others throw std::invalid_argument).
 ///
 /// Per pair of pieces (p, q), the exact unoccluded exchange area G_pq is
-/// multiplied by the oracle's visibility V. A pair the oracle decides without
+/// multiplied by the oracle's visibility V. With `tree`, a pair none of whose
+/// polygon-shaft candidates reaches into the pair's convex hull (each
+/// candidate clipped to it exactly; spheres, cones and concave polygons are
+/// not clipped) is visible without a query. A pair the oracle decides without
 /// rays has error 0. Otherwise the error is the standard error G·√(V(1−V)/m)
 /// with m the effective sample size (Σw)²/Σw² of the segments' kernel
 /// weights; when all segments agree, the pair is exact if they met no other
@@ -106,14 +109,14 @@ class RowExchange {
 /// whose error exceeds its share of eps·min(A_i, A_j) (shares add in
 /// quadrature to the whole; halved within one surface) is split in two (its
 /// larger piece, across its longest extent), the halves' exact G recomputed,
-/// and so on until the errors fit or max_depth is reached (counted in
+/// the first half given half the squared budget and the second what the
+/// first left (at least half), and so on until the errors fit or max_depth is reached (counted in
 /// stats.pairs_above_eps); accepted leaves are estimated again from fresh
 /// segments. A pair at max_depth over which the kernel varies (its value
 /// between the centroids, times the areas, off G by more than 2 %) and whose
-/// possible blockers (the polygon shaft's candidates, clipped to the pair's
-/// convex hull; needs `tree`) are at most four convex polygons is estimated
-/// from their exact shadows instead (hidden_exchange, `rays` points of its
-/// smaller piece; none in the hull: exact); other pairs at max_depth from
+/// possible blockers (those candidates, clipped to the hull) are at most four
+/// convex polygons is estimated from their exact shadows instead
+/// (hidden_exchange, `rays` points of its smaller piece); other pairs at max_depth from
 /// 4 × `rays` segments. Blockers no sample comes near
 /// can be missed, as with any sampled visibility. Deterministic for a given
 /// input and parameters, whatever the thread count.

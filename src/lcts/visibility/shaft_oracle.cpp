@@ -73,8 +73,9 @@ ShaftOracle::ShaftOracle(const KdTree& tree, ShaftKind kind)
 ShaftCandidates ShaftOracle::candidates(const LinkPolygon& receiver,
                                         const LinkPolygon& source,
                                         OracleCounters& counters,
-                                        const OracleState* parent) const {
+                                        const OracleState* parent, Shaft* shaft) const {
     collect(receiver, source, dynamic_cast<const ShaftCandidates*>(parent), counters);
+    if (shaft != nullptr) *shaft = scratch().shaft;
     return scratch().lists;
 }
 

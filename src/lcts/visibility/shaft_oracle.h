@@ -59,10 +59,12 @@ class ShaftOracle final : public VisibilityOracle {
     /// The candidate lists of a link, culled from `parent` when it is the
     /// state a shaft oracle over the same tree returned for a link containing
     /// this one (else gathered afresh): for tests, the viewer and the view
-    /// factors' shadows.
+    /// factors' shadows. `shaft`, when not null, receives the shaft they were
+    /// culled by.
     ShaftCandidates candidates(const LinkPolygon& receiver, const LinkPolygon& source,
                                OracleCounters& counters,
-                               const OracleState* parent = nullptr) const;
+                               const OracleState* parent = nullptr,
+                               Shaft* shaft = nullptr) const;
 
   private:
     // The link's candidate lists, into this thread's scratch lists.
