@@ -19,8 +19,8 @@
 // 40 000 paths per element, agreed with the reference on 16 elements within 0.3–2.7 %.)
 //
 // Both meshes are of the same patches, so neither has the floor under the blocks
-// (make_patches cuts it away). Measured: RMS per wall floor 1.6 %, ceiling 1.6 %,
-// back 1.7 %, left 1.7 %, right 1.4 % (wall means within 0.0–0.8 %), 24 297
+// (make_patches cuts it away). Measured: RMS per wall floor 1.4 %, ceiling 1.3 %,
+// back 1.6 %, left 1.6 %, right 1.3 % (wall means within 0.03–0.18 %), 24 294
 // leaves. At the default settings (BF refinement alone) it is floor 6.9 %, ceiling
 // 9.5 %, back 4.8 %, left 6.6 %, right 4.0 %: leaves coarser than the reference
 // where the radiosity varies, and a ceiling 1.6 % dark (2.3 % before the cut;
@@ -56,6 +56,11 @@ using lcts::Vec3d;
 constexpr int kReferenceElements = 2000;  ///< aimed-at element count (all patches)
 constexpr std::size_t kStrata = 4;  ///< k: k×k receiver points per pair, a segment each
 constexpr std::size_t kSamples = kStrata * kStrata;
+/// k for a near pair (centroids closer than twice the larger element's
+/// diameter), where the point form factor varies most over the receiver: with
+/// 4 × 4 points, the short block's front face's ΣF (a third of it from the
+/// floor elements along its bottom edge) came out 0.6 % low, ±0.5 %.
+constexpr std::size_t kNearStrata = 16;
 constexpr double kJacobiTolerance = 1e-7;  ///< largest relative change per sweep
 constexpr std::uint64_t kSeed = 0x5eed'c0de'2024'0003ull;
 
@@ -250,15 +255,32 @@ bool face_each_other(const RefElement& a, const RefElement& b, double tol) {
     return any_in_front(a, b) && any_in_front(b, a);
 }
 
-/// k×k jittered points of the unit square, row by row.
-std::array<std::array<double, 2>, kSamples> stratified(std::uint64_t& state) {
-    std::array<std::array<double, 2>, kSamples> out{};
-    const double k = kStrata;
-    for (std::size_t j = 0; j < kStrata; ++j)
-        for (std::size_t i = 0; i < kStrata; ++i)
-            out[j * kStrata + i] = {(double(i) + uniform(state)) / k,
-                                    (double(j) + uniform(state)) / k};
-    return out;
+/// k×k jittered points of the unit square, row by row, into `out`.
+void stratified(std::uint64_t& state, std::size_t k,
+                std::vector<std::array<double, 2>>& out) {
+    out.resize(k * k);
+    const double dk = static_cast<double>(k);
+    for (std::size_t j = 0; j < k; ++j)
+        for (std::size_t i = 0; i < k; ++i)
+            out[j * k + i] = {(double(i) + uniform(state)) / dk,
+                              (double(j) + uniform(state)) / dk};
+}
+
+/// True when the centroids of `a` and `b` are closer than twice the larger
+/// element's diameter.
+bool near_pair(const RefElement& a, const RefElement& b) {
+    const auto centroid = [](const RefElement& e) {
+        Vec3d c = Vec3d::Zero();
+        for (const Vec3d& v : e.corners()) c += v;
+        return Vec3d(c / e.count);
+    };
+    const auto diameter = [](const RefElement& e) {
+        double d = 0.0;
+        for (const Vec3d& p : e.corners())
+            for (const Vec3d& q : e.corners()) d = std::max(d, (p - q).norm());
+        return d;
+    };
+    return (centroid(a) - centroid(b)).norm() < 2.0 * std::max(diameter(a), diameter(b));
 }
 
 /// One row of the form-factor matrix: (source element, F_receiver,source).
@@ -266,7 +288,8 @@ using Row = std::vector<std::pair<std::uint32_t, double>>;
 
 /// F_ij for every source j of receiver element i:
 ///   F_ij ≈ Σ_s w_s F(x_s → P_j) v(x_s, y_s) / Σ_s w_s,
-/// x_s the N = k² stratified receiver points, F the contour formula over the
+/// x_s the N = k² stratified receiver points (k = kStrata, kNearStrata for a
+/// near_pair), F the contour formula over the
 /// part of P_j in front of x_s, v = 1 when the segment from x_s to y_s is
 /// unoccluded, y_s uniform by area on that same front part at the stratified
 /// source points in a random order (a seeded permutation per pair), w_s =
@@ -282,23 +305,31 @@ Row form_factor_row(std::uint32_t i, const std::vector<RefElement>& mesh,
                     double plane_tol) {
     const RefElement& ri = mesh[i];
     Row row;
-    std::array<lcts::Ray, kSamples> rays{};
-    std::array<double, kSamples> point_ff{}, weight{};
-    std::array<std::uint8_t, kSamples> blocked{};
+    std::vector<lcts::Ray> rays;
+    std::vector<double> point_ff, weight;
+    std::vector<std::uint8_t> blocked;
+    std::vector<std::array<double, 2>> recv, src;
+    std::vector<std::size_t> order;
     for (std::uint32_t j = 0; j < mesh.size(); ++j) {
         const RefElement& sj = mesh[j];
         if (sj.patch == ri.patch || !face_each_other(ri, sj, plane_tol)) continue;
         std::uint64_t state = kSeed ^ (std::uint64_t(i) << 32 | j);
         lcts::splitmix64(state);
-        const auto recv = stratified(state);
-        const auto src = stratified(state);
-        std::array<std::size_t, kSamples> order{};
-        for (std::size_t s = 0; s < kSamples; ++s) order[s] = s;
-        for (std::size_t s = kSamples - 1; s > 0; --s)  // Fisher–Yates
+        const std::size_t k = near_pair(ri, sj) ? kNearStrata : kStrata;
+        const std::size_t samples = k * k;
+        stratified(state, k, recv);
+        stratified(state, k, src);
+        order.resize(samples);
+        for (std::size_t s = 0; s < samples; ++s) order[s] = s;
+        for (std::size_t s = samples - 1; s > 0; --s)  // Fisher–Yates
             std::swap(order[s], order[lcts::splitmix64(state) % (s + 1)]);
+        rays.resize(samples);
+        point_ff.resize(samples);
+        weight.resize(samples);
+        blocked.resize(samples);
         int live = 0;
         double weights = 0.0;
-        for (std::size_t s = 0; s < kSamples; ++s) {
+        for (std::size_t s = 0; s < samples; ++s) {
             const auto& p = recv[s];
             const auto& q = src[order[s]];
             const Vec3d x = ri.at(p[0], p[1]);
@@ -319,7 +350,7 @@ Row form_factor_row(std::uint32_t i, const std::vector<RefElement>& mesh,
         rt.occluded(rays, blocked, lcts::EmbreePath::Single, false,
                     std::span<const lcts::IgnorePrims>(&ignore, 1));
         double f = 0.0;
-        for (std::size_t s = 0; s < kSamples; ++s)
+        for (std::size_t s = 0; s < samples; ++s)
             if (blocked[s] == 0) f += weight[s] * point_ff[s];
         if (f > 0.0) row.emplace_back(j, f / weights);
     }
@@ -396,12 +427,13 @@ Reference brute_force_reference(const lcts::Scene& scene,
 
 /// An independent check of the form factors: the fraction of cosine-weighted
 /// directions from uniform points of each element whose first hit is the front
-/// side of a patch. That is Σ_j F_ij with occlusion, exactly (a back side
-/// receives nothing; what is left escapes through the open front of the box).
+/// side of a patch, from rays[k] directions for element k. That is Σ_j F_ij
+/// with occlusion, exactly (a back side receives nothing; what is left escapes
+/// through the open front of the box).
 std::vector<double> hemisphere_hit_fraction(const lcts::Scene& scene,
                                             const std::vector<InputPatch>& patches,
                                             const std::vector<RefElement>& mesh,
-                                            int rays) {
+                                            const std::vector<int>& rays) {
     std::vector<Vec3> prim_normal(scene.geometry.size(), Vec3::Zero());
     for (const InputPatch& p : patches) prim_normal[p.prim] = p.normal;
     const lcts::EmbreeScene rt(scene.geometry);
@@ -412,7 +444,7 @@ std::vector<double> hemisphere_hit_fraction(const lcts::Scene& scene,
         const lcts::IgnorePrims own(patches[e.patch].prim, lcts::kNoPrimitive);
         std::uint64_t state = kSeed ^ (0xc105'0000'0000ull + k);
         int front = 0;
-        for (int m = 0; m < rays; ++m) {
+        for (int m = 0; m < rays[k]; ++m) {
             const Vec3d x = e.at(uniform(state), uniform(state));
             // Cosine-weighted direction (Malley: a uniform disc point lifted).
             const double r2 = uniform(state),
@@ -425,7 +457,7 @@ std::vector<double> hemisphere_hit_fraction(const lcts::Scene& scene,
                 prim_normal[hit.prim].dot(ray.dir) < 0.0f)
                 ++front;
         }
-        out[k] = double(front) / rays;
+        out[k] = double(front) / rays[k];
     });
     return out;
 }
@@ -630,8 +662,6 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
     for (std::size_t k = 0; k < n; ++k)
         ASSERT_NEAR(coverage[k], 1.0, 1e-4)
             << "leaves do not tile reference element " << k;
-    const std::vector<double> closure =
-        hemisphere_hit_fraction(scene, patches, mesh, 1024);
     const std::vector<double> transport = hierarchical_transport(sol);
 
     lcts::Aabb box;
@@ -644,6 +674,23 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
     std::vector<std::string> mesh_surface(n);
     for (std::size_t k = 0; k < n; ++k)
         mesh_surface[k] = surface_of(patches[mesh[k].patch], box);
+    // The hemisphere rays' ΣF per element, with enough rays that their
+    // binomial noise on a surface's mean ΣF, √((1 − f)/(f·N·count)) for N rays
+    // on each of its count elements, is at most 0.1 % of it: 1024 rays per
+    // element give f, then each surface gets the N that needs.
+    std::vector<int> rays(n, 1024);
+    const std::vector<double> first = hemisphere_hit_fraction(scene, patches, mesh, rays);
+    std::map<std::string, std::pair<double, int>> first_sum;  // Σ f, count
+    for (std::size_t k = 0; k < n; ++k) {
+        first_sum[mesh_surface[k]].first += first[k];
+        ++first_sum[mesh_surface[k]].second;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto [sum, count] = first_sum[mesh_surface[k]];
+        const double f = std::max(sum / count, 1e-3);
+        rays[k] = std::max(1024, static_cast<int>(std::ceil((1.0 - f) / (f * count * 1e-6))));
+    }
+    const std::vector<double> closure = hemisphere_hit_fraction(scene, patches, mesh, rays);
 
     std::vector<std::string> surfaces = {"floor", "ceiling", "back", "left (red)",
                                          "right (green)"};
@@ -651,9 +698,9 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
         for (const char* face : {"-x", "+x", "-z", "+z", "top"})
             surfaces.push_back(std::string(block) + face);
     std::printf(
-        "reference: %zu elements, %zu segments per pair, %d Jacobi sweeps, %.1f s; "
-        "hierarchical: %zu leaves, %zu links, %.1f s\n",
-        n, kSamples, ref.iterations, reference_seconds, sol.stats.leaves, sol.stats.links,
+        "reference: %zu elements, %zu segments per pair (%zu near), %d Jacobi sweeps, "
+        "%.1f s; hierarchical: %zu leaves, %zu links, %.1f s\n",
+        n, kSamples, kNearStrata * kNearStrata, ref.iterations, reference_seconds, sol.stats.leaves, sol.stats.links,
         solve_seconds);
     std::printf("%-15s %5s  %-26s %-26s %-23s %s\n", "surface", "elems",
                 "mean reference B (RGB)", "mean difference (RGB)", "RMS difference (RGB)",
@@ -699,7 +746,7 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
         testing::Test::RecordProperty("rms_percent_" + key,
                                       std::to_string(100 * rms.maxCoeff()));
         // The reference's form factors agree with the hemisphere rays (checks the
-        // reference itself; 1024 rays per element leave about 0.1% of noise).
+        // reference itself; the rays leave at most 0.1 % of noise).
         EXPECT_NEAR(f_ref, f_rays, 0.005 * f_rays)
             << surface << ": reference form factors";
         const bool wall = surface.find("block") == std::string::npos;
