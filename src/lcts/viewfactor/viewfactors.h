@@ -40,8 +40,11 @@ struct ViewFactorParams {
     VisibilityMethod visibility = VisibilityMethod::Shaft;
     /// Target error bound on each F_ij (absolute) of the visibility term.
     double eps = 1e-4;
-    int rays = 16;  ///< sample segments per oracle query (and points per exact-shadow
-                    ///< pair), >= 1
+    /// Sample segments per oracle query (and points per exact-shadow pair),
+    /// >= 1. 64: fewer, larger queries than the solver's 16 pay off here,
+    /// where a partly visible pair needs thousands of samples whatever their
+    /// split (docs/results/viewfactors.md).
+    int rays = 64;
     int max_depth = 10;  ///< binary subdivisions of one piece pair, >= 0
 };
 
