@@ -142,6 +142,16 @@ void check_link(const Oracles& o, const Quad& r, std::uint32_t rprim, const Quad
     const VisibilityAnswer poly = o.shaft_poly.query(q, c);
     EXPECT_EQ(box.visibility, expected) << "box shaft, seed " << seed;
     EXPECT_EQ(poly.visibility, expected) << "polygon shaft, seed " << seed;
+    {
+        // The same from the lists and shaft gathered beforehand, in any order.
+        Shaft shaft;
+        OracleCounters gathering;
+        ShaftCandidates lists =
+            o.shaft_poly.candidates(q.receiver, q.source, gathering, nullptr, &shaft);
+        std::reverse(lists.blockers.begin(), lists.blockers.end());
+        EXPECT_EQ(o.shaft_poly.query_with(q, lists, shaft, c).visibility, expected)
+            << "polygon shaft from gathered lists, seed " << seed;
+    }
     const VisibilityAnswer hl = o.hlcts.query(q, c);
     const VisibilityAnswer hl_plain = o.hlcts_plain.query(q, c);
     EXPECT_EQ(hl.visibility, expected) << "hlcts, seed " << seed;

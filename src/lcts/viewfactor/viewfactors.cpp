@@ -148,7 +148,12 @@ class Refiner {
     // pairs at the depth limit are always sampled).
     Refiner(const VisibilityOracle& oracle, const ViewFactorParams& params,
             const std::vector<std::vector<Vec3d>>& loops, const ShaftOracle* candidates)
-        : m_oracle(oracle), m_params(params), m_loops(loops), m_candidates(candidates) {}
+        : m_oracle(oracle),
+          m_params(params),
+          m_loops(loops),
+          m_candidates(candidates),
+          m_oracle_is_candidates(candidates != nullptr &&
+                                 &oracle == static_cast<const VisibilityOracle*>(candidates)) {}
 
     // Adds the visible exchange area of receiver `r` ← source `s` (unoccluded
     // exchange area `g`) to `out`, refining while the bound exceeds `budget`.
@@ -173,11 +178,13 @@ class Refiner {
         const auto level = static_cast<std::size_t>(depth);
         if (per_level.size() <= level) per_level.resize(level + 1);
         std::vector<std::vector<Vec3d>>& blockers = per_level[level];
+        // The pair's hull, for its own queries (made before its halves').
+        thread_local Shaft hull;
         // The shadows need every blocker; the test for none, the first.
         const bool known =
             m_candidates != nullptr &&
             hull_blockers(r, s, parent_candidates, shadows ? kMaxShadowBlockers + 1 : 1,
-                          candidates, blockers, work);
+                          candidates, hull, blockers, work);
         if (known && blockers.empty()) {
             out.visible += g;
             ++work.leaves;
@@ -193,11 +200,16 @@ class Refiner {
         q.seed = seed;
         q.parent = parent;
         q.want_state = !at_limit;
+        // The shaft oracle answers from the lists just gathered.
+        const auto query = [&](OracleCounters& c) {
+            return m_oracle_is_candidates ? m_candidates->query_with(q, candidates, hull, c)
+                                          : m_oracle.query(q, c);
+        };
         VisibilityAnswer a;
         double v = 1.0, bound = 0.0;
         for (;;) {
             OracleCounters c;
-            a = m_oracle.query(q, c);
+            a = query(c);
             work.counters += c;
             v = a.visibility;
             if (c.links_without_rays > 0) {  // decided exactly
@@ -236,7 +248,7 @@ class Refiner {
             q.parent = a.state.get();
             q.want_state = false;
             OracleCounters c2;
-            const double v2 = m_oracle.query(q, c2).visibility;
+            const double v2 = query(c2).visibility;
             work.counters += c2;
             out.visible += g * v2;
             out.variance += bound * bound;
@@ -271,15 +283,15 @@ class Refiner {
 
   private:
     // The pair's possible blockers, exactly: its shaft candidates (culled
-    // from `parent`'s), written to `candidates`, each clipped to the pair's
-    // convex hull, written to `blockers` (those of positive area, the first
+    // from `parent`'s), written to `candidates` (and the shaft that culled
+    // them to `hull`), each clipped to the pair's convex hull, written to
+    // `blockers` (those of positive area, the first
     // `enough` of them). False when a candidate met before is not a convex
     // polygon (a sphere, a cone, a concave polygon), whose part in the hull is
     // not computed.
     bool hull_blockers(const Poly& r, const Poly& s, const ShaftCandidates* parent,
-                       std::size_t enough, ShaftCandidates& candidates,
+                       std::size_t enough, ShaftCandidates& candidates, Shaft& hull,
                        std::vector<std::vector<Vec3d>>& blockers, Work& work) const {
-        thread_local Shaft hull;
         candidates = m_candidates->candidates({r.f, r.prim, r.twin}, {s.f, s.prim, s.twin},
                                               work.counters, parent, &hull);
         // In primitive order, whichever oracle culled the parent's list.
@@ -346,6 +358,7 @@ class Refiner {
     const ViewFactorParams& m_params;
     const std::vector<std::vector<Vec3d>>& m_loops;
     const ShaftOracle* m_candidates;
+    bool m_oracle_is_candidates;  // queries go to m_candidates's query_with
 };
 
 }  // namespace
@@ -403,8 +416,6 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
     }
 
     // Pass 2: visibility, refined per piece pair within its share of the budget.
-    const std::unique_ptr<VisibilityOracle> oracle =
-        make_visibility_oracle(params.visibility, geometry, tree);
     std::vector<std::vector<Vec3d>> loops(geometry.size());
     for (std::uint32_t p = 0; p < geometry.size(); ++p) {
         const PrimType t = geometry.type(p);
@@ -414,10 +425,15 @@ ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geo
         for (const Vec3& v : vertex_loop(geometry, p))
             loops[p].push_back(v.cast<double>());
     }
+    // With a tree, the polygon shaft's candidates are the pairs' possible
+    // blockers; the shaft oracle (the default) is that same oracle.
     std::unique_ptr<ShaftOracle> candidates;
     if (tree != nullptr)
         candidates = std::make_unique<ShaftOracle>(*tree, ShaftKind::Polygon);
-    const Refiner refiner(*oracle, params, loops, candidates.get());
+    std::unique_ptr<VisibilityOracle> other;
+    if (candidates == nullptr || params.visibility != VisibilityMethod::Shaft)
+        other = make_visibility_oracle(params.visibility, geometry, tree);
+    const Refiner refiner(other ? *other : *candidates, params, loops, candidates.get());
     std::vector<std::vector<PairResult>> results(np);
     std::vector<Work> work(np);
     // Rows per rank: largest estimated cost first, each to the least loaded.

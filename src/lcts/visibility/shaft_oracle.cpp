@@ -339,9 +339,23 @@ void ShaftOracle::test_segments(std::span<const Ray> segments,
 
 VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
                                     OracleCounters& counters) const {
+    collect(q.receiver, q.source, dynamic_cast<const ShaftCandidates*>(q.parent), counters);
+    return answer(q, counters);
+}
+
+VisibilityAnswer ShaftOracle::query_with(const VisibilityQuery& q,
+                                         const ShaftCandidates& lists, const Shaft& shaft,
+                                         OracleCounters& counters) const {
+    Scratch& s = scratch();
+    s.shaft = shaft;
+    s.lists.blockers = lists.blockers;
+    s.lists.boundary = lists.boundary;
+    return answer(q, counters);
+}
+
+VisibilityAnswer ShaftOracle::answer(const VisibilityQuery& q,
+                                     OracleCounters& counters) const {
     ++counters.links;
-    const auto* parent = dynamic_cast<const ShaftCandidates*>(q.parent);
-    collect(q.receiver, q.source, parent, counters);
     const ShaftCandidates& lists = scratch().lists;
     const std::size_t candidates = lists.blockers.size() + lists.boundary.size();
     counters.state_entries += candidates;

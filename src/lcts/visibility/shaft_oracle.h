@@ -65,8 +65,15 @@ class ShaftOracle final : public VisibilityOracle {
                                OracleCounters& counters,
                                const OracleState* parent = nullptr,
                                Shaft* shaft = nullptr) const;
+    /// What query(q, counters) answers, from the lists and the shaft that
+    /// candidates() returned for the same pair (in any order), so they are
+    /// not gathered and built again.
+    VisibilityAnswer query_with(const VisibilityQuery& q, const ShaftCandidates& lists,
+                                const Shaft& shaft, OracleCounters& counters) const;
 
   private:
+    // query's answer from this thread's scratch shaft and lists.
+    VisibilityAnswer answer(const VisibilityQuery& q, OracleCounters& counters) const;
     // The link's candidate lists, into this thread's scratch lists.
     void collect(const LinkPolygon& receiver, const LinkPolygon& source,
                  const ShaftCandidates* parent, OracleCounters& counters) const;
