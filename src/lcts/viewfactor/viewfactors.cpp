@@ -164,9 +164,9 @@ class Refiner {
         // is visible. A pair at the depth limit is not split. Where the kernel
         // varies over it and what may block it is a few convex polygons,
         // their shadows are integrated exactly from stratified points of its
-        // smaller piece; otherwise it casts four times the base segments at
-        // once. (Casting more only when the first ones agree, as above the
-        // limit, and keeping them, would bias it: an agreeing answer would be
+        // smaller piece; otherwise it casts twice the base segments at once.
+        // (Casting more only when the first ones agree, as above the limit,
+        // and keeping them, would bias it: an agreeing answer would be
         // replaced by one that is sometimes partial, never by a more agreeing
         // one.)
         const bool at_limit = depth >= m_params.max_depth;
@@ -196,7 +196,7 @@ class Refiner {
         VisibilityQuery q;
         q.receiver = {r.f, r.prim, r.twin};
         q.source = {s.f, s.prim, s.twin};
-        q.samples = at_limit ? 4 * m_params.rays : m_params.rays;
+        q.samples = at_limit ? 2 * m_params.rays : m_params.rays;
         q.seed = seed;
         q.parent = parent;
         q.want_state = !at_limit;

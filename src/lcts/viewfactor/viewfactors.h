@@ -119,8 +119,8 @@ class RowExchange {
 /// between the centroids, times the areas, off G by more than 2 %) and whose
 /// possible blockers (those candidates, clipped to the hull) are at most four
 /// convex polygons is estimated from their exact shadows instead
-/// (hidden_exchange, `rays` points of its smaller piece); other pairs at max_depth from
-/// 4 × `rays` segments. Blockers no sample comes near
+/// (hidden_exchange, `rays` points of its smaller piece); other pairs at
+/// max_depth from one query of 2 × `rays` segments. Blockers no sample comes near
 /// can be missed, as with any sampled visibility. Deterministic for a given
 /// input and parameters, whatever the thread count.
 /// With `ranks` (not null), the work is shared as described at RowExchange
