@@ -24,8 +24,8 @@ lcts::Scene obj(const std::string& text) {
     return lcts::load_obj(in, "test.obj", ".");
 }
 
-// A unit cube with its faces facing inward, one object per face.
-const char* kCube = R"(v 0 0 0
+// The unit cube's corners, and its bottom and top faces facing each other.
+const std::string kCorners = R"(v 0 0 0
 v 1 0 0
 v 1 1 0
 v 0 1 0
@@ -33,11 +33,15 @@ v 0 0 1
 v 1 0 1
 v 1 1 1
 v 0 1 1
-o bottom
+)";
+const std::string kBottomAndTop = kCorners + R"(o bottom
 f 1 2 3 4
 o top
 f 5 8 7 6
-o front
+)";
+
+// A unit cube with its faces facing inward, one object per face.
+const std::string kCube = kBottomAndTop + R"(o front
 f 1 5 6 2
 o back
 f 4 3 7 8
@@ -262,22 +266,10 @@ std::pair<double, double> monte_carlo(double bx0, double bx1, double by0, double
 TEST(ViewFactorMatrix, ObstructedPairAgainstMonteCarlo) {
     // Bottom and top unit squares one apart, with a double-sided blocker
     // (two opposite squares) half way up.
-    const std::string text = R"(v 0 0 0
-v 1 0 0
-v 1 1 0
-v 0 1 0
-v 0 0 1
-v 1 0 1
-v 1 1 1
-v 0 1 1
-v 0.2 0.3 0.5
+    const std::string text = kBottomAndTop + R"(v 0.2 0.3 0.5
 v 0.7 0.3 0.5
 v 0.7 0.9 0.5
 v 0.2 0.9 0.5
-o bottom
-f 1 2 3 4
-o top
-f 5 8 7 6
 o blocker
 f 9 10 11 12
 f 12 11 10 9
@@ -390,21 +382,9 @@ TEST(ViewFactorMatrix, ABlockerOutsideThePairsHullCostsNoRays) {
     // Bottom and top unit squares one apart, and a triangle beside them whose
     // box reaches into the cube between them though the triangle does not:
     // a shaft candidate, but it hides nothing, so every pair is exact.
-    const std::string text = R"(v 0 0 0
-v 1 0 0
-v 1 1 0
-v 0 1 0
-v 0 0 1
-v 1 0 1
-v 1 1 1
-v 0 1 1
-v 0.9 -0.5 0.5
+    const std::string text = kBottomAndTop + R"(v 0.9 -0.5 0.5
 v 1.5 0.1 0.5
 v 1.5 -0.5 0.5
-o bottom
-f 1 2 3 4
-o top
-f 5 8 7 6
 o fin
 f 9 10 11
 )";
