@@ -688,9 +688,11 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
     for (std::size_t k = 0; k < n; ++k) {
         const auto [sum, count] = first_sum[mesh_surface[k]];
         const double f = std::max(sum / count, 1e-3);
-        rays[k] = std::max(1024, static_cast<int>(std::ceil((1.0 - f) / (f * count * 1e-6))));
+        rays[k] =
+            std::max(1024, static_cast<int>(std::ceil((1.0 - f) / (f * count * 1e-6))));
     }
-    const std::vector<double> closure = hemisphere_hit_fraction(scene, patches, mesh, rays);
+    const std::vector<double> closure =
+        hemisphere_hit_fraction(scene, patches, mesh, rays);
 
     std::vector<std::string> surfaces = {"floor", "ceiling", "back", "left (red)",
                                          "right (green)"};
@@ -700,8 +702,8 @@ TEST(RadiosityReference, CornellBoxSurfacesAgreeWithTheReference) {
     std::printf(
         "reference: %zu elements, %zu segments per pair (%zu near), %d Jacobi sweeps, "
         "%.1f s; hierarchical: %zu leaves, %zu links, %.1f s\n",
-        n, kSamples, kNearStrata * kNearStrata, ref.iterations, reference_seconds, sol.stats.leaves, sol.stats.links,
-        solve_seconds);
+        n, kSamples, kNearStrata * kNearStrata, ref.iterations, reference_seconds,
+        sol.stats.leaves, sol.stats.links, solve_seconds);
     std::printf("%-15s %5s  %-26s %-26s %-23s %s\n", "surface", "elems",
                 "mean reference B (RGB)", "mean difference (RGB)", "RMS difference (RGB)",
                 "mean ΣF: reference, hemisphere rays, hierarchical");

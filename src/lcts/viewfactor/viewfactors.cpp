@@ -145,7 +145,8 @@ class Refiner {
   public:
     // `loops`: the vertex loops of the convex planar primitives (empty for the
     // others). `candidates`: lists the primitives that may block a pair (null:
-    // pairs at the depth limit are always sampled).
+    // every pair is queried, and those at the depth limit sampled); when it is
+    // `oracle` itself, queries are answered from the lists it gathered.
     Refiner(const VisibilityOracle& oracle, const ViewFactorParams& params,
             const std::vector<std::vector<Vec3d>>& loops, const ShaftOracle* candidates)
         : m_oracle(oracle),
@@ -153,7 +154,8 @@ class Refiner {
           m_loops(loops),
           m_candidates(candidates),
           m_oracle_is_candidates(candidates != nullptr &&
-                                 &oracle == static_cast<const VisibilityOracle*>(candidates)) {}
+                                 &oracle ==
+                                     static_cast<const VisibilityOracle*>(candidates)) {}
 
     // Adds the visible exchange area of receiver `r` ← source `s` (unoccluded
     // exchange area `g`) to `out`, refining while the bound exceeds `budget`.
@@ -202,8 +204,9 @@ class Refiner {
         q.want_state = !at_limit;
         // The shaft oracle answers from the lists just gathered.
         const auto query = [&](OracleCounters& c) {
-            return m_oracle_is_candidates ? m_candidates->query_with(q, candidates, hull, c)
-                                          : m_oracle.query(q, c);
+            return m_oracle_is_candidates
+                       ? m_candidates->query_with(q, candidates, hull, c)
+                       : m_oracle.query(q, c);
         };
         VisibilityAnswer a;
         double v = 1.0, bound = 0.0;
@@ -272,8 +275,8 @@ class Refiner {
             const Poly& hr = split_receiver ? half : r;
             const Poly& hs = split_receiver ? s : half;
             const double used = out.variance - start;
-            const double half_budget =
-                std::sqrt(k == 0 ? 0.5 * squared : std::max(squared - used, 0.5 * squared));
+            const double half_budget = std::sqrt(
+                k == 0 ? 0.5 * squared : std::max(squared - used, 0.5 * squared));
             if (gh[k] > 0.0)
                 refine(hr, hs, gh[k], half_budget, depth + 1,
                        m_candidates != nullptr ? &candidates : nullptr, a.state.get(),
@@ -285,15 +288,14 @@ class Refiner {
     // The pair's possible blockers, exactly: its shaft candidates (culled
     // from `parent`'s), written to `candidates` (and the shaft that culled
     // them to `hull`), each clipped to the pair's convex hull, written to
-    // `blockers` (those of positive area, the first
-    // `enough` of them). False when a candidate met before is not a convex
-    // polygon (a sphere, a cone, a concave polygon), whose part in the hull is
-    // not computed.
+    // `blockers` (those of positive area, the first `enough` of them). False
+    // when a candidate met before is not a convex polygon (a sphere, a cone,
+    // a concave polygon), whose part in the hull is not computed.
     bool hull_blockers(const Poly& r, const Poly& s, const ShaftCandidates* parent,
                        std::size_t enough, ShaftCandidates& candidates, Shaft& hull,
                        std::vector<std::vector<Vec3d>>& blockers, Work& work) const {
-        candidates = m_candidates->candidates({r.f, r.prim, r.twin}, {s.f, s.prim, s.twin},
-                                              work.counters, parent, &hull);
+        candidates = m_candidates->candidates(
+            {r.f, r.prim, r.twin}, {s.f, s.prim, s.twin}, work.counters, parent, &hull);
         // In primitive order, whichever oracle culled the parent's list.
         std::sort(candidates.blockers.begin(), candidates.blockers.end());
         std::size_t count = 0;

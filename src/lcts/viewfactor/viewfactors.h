@@ -113,16 +113,16 @@ class RowExchange {
 /// quadrature to the whole; halved within one surface) is split in two (its
 /// larger piece, across its longest extent), the halves' exact G recomputed,
 /// the first half given half the squared budget and the second what the
-/// first left (at least half), and so on until the errors fit or max_depth is reached (counted in
-/// stats.pairs_above_eps); accepted leaves are estimated again from fresh
-/// segments. A pair at max_depth over which the kernel varies (its value
-/// between the centroids, times the areas, off G by more than 2 %) and whose
-/// possible blockers (those candidates, clipped to the hull) are at most four
-/// convex polygons is estimated from their exact shadows instead
-/// (hidden_exchange, `rays` points of its smaller piece); other pairs at
-/// max_depth from one query of 2 × `rays` segments. Blockers no sample comes near
-/// can be missed, as with any sampled visibility. Deterministic for a given
-/// input and parameters, whatever the thread count.
+/// first left (at least half), and so on until the errors fit or max_depth
+/// is reached (counted in stats.pairs_above_eps); accepted leaves are
+/// estimated again from fresh segments. A pair at max_depth over which the
+/// kernel varies (its value between the centroids, times the areas, off G by
+/// more than 2 %) and whose possible blockers (those candidates, clipped to
+/// the hull) are at most four convex polygons is estimated from their exact
+/// shadows instead (hidden_exchange, `rays` points of its smaller piece);
+/// other pairs at max_depth from one query of 2 × `rays` segments. Blockers
+/// no sample comes near can be missed, as with any sampled visibility.
+/// Deterministic for a given input and parameters, whatever the thread count.
 /// With `ranks` (not null), the work is shared as described at RowExchange
 /// and every rank returns the whole matrix.
 ViewFactorMatrix compute_view_factors(const SurfaceSet& set, const Geometry& geometry,

@@ -23,7 +23,8 @@ VisibilityAnswer KdOracle::query(const VisibilityQuery& q,
         return {};
     }
     return cast_link_segments(
-        q, counters, [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
+        q, counters,
+        [&](const Ray& ray, const IgnorePrims& ignore, TraversalCounters& tc) {
             return occluded(ray, ignore, tc);
         });
 }

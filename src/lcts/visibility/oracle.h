@@ -288,7 +288,7 @@ inline IgnorePrims ignored_primitives(const VisibilityQuery& q) {
 /// segment.
 template <class Occluded>
 VisibilityAnswer cast_link_segments(const VisibilityQuery& q, OracleCounters& counters,
-                         Occluded&& occluded) {
+                                    Occluded&& occluded) {
     const LinkSamples s = link_samples(q);
     const IgnorePrims ignore = ignored_primitives(q);
     TraversalCounters tc;

@@ -339,7 +339,8 @@ void ShaftOracle::test_segments(std::span<const Ray> segments,
 
 VisibilityAnswer ShaftOracle::query(const VisibilityQuery& q,
                                     OracleCounters& counters) const {
-    collect(q.receiver, q.source, dynamic_cast<const ShaftCandidates*>(q.parent), counters);
+    collect(q.receiver, q.source, dynamic_cast<const ShaftCandidates*>(q.parent),
+            counters);
     return answer(q, counters);
 }
 
