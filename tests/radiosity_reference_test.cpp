@@ -92,15 +92,25 @@ struct RefElement {
     std::uint32_t patch = 0;
     Vec3d normal = Vec3d::UnitZ();
     double area = 0.0;
+    Vec3d centroid = Vec3d::Zero();  ///< of the corners; set by finish()
+    double diameter = 0.0;           ///< largest corner distance; set by finish()
     Vec3d a = Vec3d::Zero(), b = Vec3d::Zero(), c = Vec3d::Zero();  ///< set by finish()
     Vec3d j0 = Vec3d::Zero(), js = Vec3d::Zero(),
           jt = Vec3d::Zero();  ///< J = |j0 + s·js + t·jt|
 
     std::span<const Vec3d> corners() const { return {v.data(), std::size_t(count)}; }
 
-    /// Sets the area and the parameterisation from the corners.
+    /// Sets the area, centroid, diameter and parameterisation from the corners.
     void finish() {
         area = polygon_area(corners());
+        centroid = Vec3d::Zero();
+        diameter = 0.0;
+        for (const Vec3d& p : corners()) {
+            centroid += p;
+            for (const Vec3d& q : corners())
+                diameter = std::max(diameter, (p - q).norm());
+        }
+        centroid /= count;
         a = v[1] - v[0];
         b = (count == 4 ? v[3] : v[2]) - v[0];
         c = count == 4 ? Vec3d(v[2] - v[1] - v[3] + v[0]) : Vec3d::Zero();
@@ -269,18 +279,7 @@ void stratified(std::uint64_t& state, std::size_t k,
 /// True when the centroids of `a` and `b` are closer than twice the larger
 /// element's diameter.
 bool near_pair(const RefElement& a, const RefElement& b) {
-    const auto centroid = [](const RefElement& e) {
-        Vec3d c = Vec3d::Zero();
-        for (const Vec3d& v : e.corners()) c += v;
-        return Vec3d(c / e.count);
-    };
-    const auto diameter = [](const RefElement& e) {
-        double d = 0.0;
-        for (const Vec3d& p : e.corners())
-            for (const Vec3d& q : e.corners()) d = std::max(d, (p - q).norm());
-        return d;
-    };
-    return (centroid(a) - centroid(b)).norm() < 2.0 * std::max(diameter(a), diameter(b));
+    return (a.centroid - b.centroid).norm() < 2.0 * std::max(a.diameter, b.diameter);
 }
 
 /// One row of the form-factor matrix: (source element, F_receiver,source).
