@@ -296,7 +296,8 @@ class Refiner {
                        std::vector<std::vector<Vec3d>>& blockers, Work& work) const {
         candidates = m_candidates->candidates(
             {r.f, r.prim, r.twin}, {s.f, s.prim, s.twin}, work.counters, parent, &hull);
-        // In primitive order, whichever oracle culled the parent's list.
+        // In primitive order, so the shadows sum their blockers in an order that
+        // does not depend on how the lists were gathered.
         std::sort(candidates.blockers.begin(), candidates.blockers.end());
         std::size_t count = 0;
         thread_local std::vector<Vec3d> rest;
